@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+# C as well as CXX: Debian's VTK is built with MPI, and FindMPI's C component
+# (which VTK's targets pull in) needs a C compiler.
+project(DieFill VERSION 0.1.0 DESCRIPTION "Die filling of metal powder: DEM and CFD side by side" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(DIEFILL_WERROR "Treat compiler warnings as errors (CI)" OFF)
+option(DIEFILL_BUILD_TESTS "Build the tests" ON)
+option(DIEFILL_BUILD_BENCH "Build the benchmarks" ON)
+
+add_library(diefill_warnings INTERFACE)
+target_compile_options(diefill_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow $<$<BOOL:${DIEFILL_WERROR}>:-Werror>)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+# The serial HDF5, the one VTK links, even where an MPI build is also installed.
+set(HDF5_PREFER_PARALLEL OFF)
+find_package(HDF5 REQUIRED COMPONENTS C)
+if(HDF5_IS_PARALLEL)
+  message(FATAL_ERROR "Found a parallel HDF5 (${HDF5_C_LIBRARIES}); DieFill links the serial one (libhdf5-dev).")
+endif()
+
+# VTK: vtkOpenFOAMReader (IOGeometry) and ParaView files (IOXML) for compare.
+# Debian's VTK is built with MPI, so its targets need MPI's C component.
+find_package(MPI REQUIRED COMPONENTS C)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOGeometry IOXML)
+
+if(DIEFILL_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+endif()
+
+add_subdirectory(geometry)
+add_subdirectory(dem)
+add_subdirectory(cli)
+if(DIEFILL_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(DIEFILL_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

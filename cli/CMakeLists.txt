@@ -1,0 +1,6 @@
+# The diefill command: thin subcommands over the libraries.
+add_executable(diefill
+  main.cpp
+  check_command.cpp
+)
+target_link_libraries(diefill PRIVATE diefill::geometry CLI11::CLI11 fmt::fmt diefill_warnings)

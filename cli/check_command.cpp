@@ -1,0 +1,86 @@
+// diefill check STUDY: validate a study and summarise what it asks for.
+
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "cli/commands.hpp"
+#include "geometry/atomic_write.hpp"
+#include "geometry/svg.hpp"
+
+namespace diefill::cli {
+
+namespace {
+
+struct CheckOptions {
+  StudyOptions study;
+  std::string svg;
+  bool print = false;
+  double packing = 0.83;
+};
+
+void print_summary(const Study& s, double packing) {
+  const auto& outline = s.die.outline;
+  const Box bb = outline.bounding_box();
+  fmt::print("Study {} ({}){}\n", s.name, s.source.string(), s.description.empty() ? "" : ": " + s.description);
+  fmt::print("Die: {} edges, area {:.6g} m^2, bounding box [{:g}, {:g}] x [{:g}, {:g}] m, {} CFD blocks\n",
+             outline.edges().size(), outline.area(), bb.min.x(), bb.max.x(), bb.min.y(), bb.max.y(),
+             outline.rectangles().size());
+  for (const auto& e : outline.edges()) {
+    fmt::print("  edge {:2d} {:<10} ({:g}, {:g}) -> ({:g}, {:g})  length {:.4g} m\n", e.index,
+               geometry::to_string(e.kind), e.a.x(), e.a.y(), e.b.x(), e.b.y(), e.length());
+  }
+  fmt::print("Regions:\n");
+  for (const Region& r : s.die.regions) {
+    fmt::print("  {:<12} [{:g}, {:g}] x [{:g}, {:g}] m  area {:.6g} m^2\n", r.name, r.box.min.x(), r.box.max.x(),
+               r.box.min.y(), r.box.max.y(), r.box.area());
+  }
+  const Powder& p = s.powder;
+  const Box& f = p.fill.region;
+  const double mean_area = p.mean_disk_area();
+  const int count = p.particle_count();
+  fmt::print("Fill region: [{:g}, {:g}] x [{:g}, {:g}] m  area {:.6g} m^2\n", f.min.x(), f.max.x(), f.min.y(),
+             f.max.y(), f.area());
+  fmt::print("Powder: radius {:g}-{:g} mm (mean disk area {:.4g} m^2), density {:g} kg/m^3\n", p.radius_min * 1e3,
+             p.radius_max * 1e3, mean_area, p.density);
+  fmt::print("Particles: {} ({}), solid area {:.6g} m^2, {:.3f} of the fill region\n", count,
+             p.fill.count ? "given as count" : fmt::format("packing {:g} of the fill region", *p.fill.packing),
+             count * mean_area, count * mean_area / f.area());
+  fmt::print("At packing {:g}: the fill region holds {} particles, the die {}; the {} particles cover {:.4g} m^2, "
+             "{:.2f} x the die area\n",
+             packing, static_cast<long>(packing * f.area() / mean_area),
+             static_cast<long>(packing * outline.area() / mean_area), count, count * mean_area / packing,
+             count * mean_area / packing / outline.area());
+  fmt::print("CFD: models {}, cell size {:g} m (about {:.0f} cells), end time {:g} s\n",
+             fmt::join(s.cfd.models, ", "), s.cfd.cell_size, outline.area() / (s.cfd.cell_size * s.cfd.cell_size),
+             s.cfd.end_time);
+  fmt::print("Study is valid.\n");
+}
+
+}  // namespace
+
+Command add_check_command(CLI::App& app) {
+  auto options = std::make_shared<CheckOptions>();
+  CLI::App* sub = app.add_subcommand("check", "Validate a study file and print a summary of the die and the fill");
+  options->study.add_to(*sub);
+  sub->add_option("--svg", options->svg, "Also draw the die, its regions and the fill region to this SVG file");
+  sub->add_flag("--print", options->print, "Print the fully resolved study (defaults filled in) as TOML");
+  sub->add_option("--packing", options->packing, "Area fraction for the particle count estimates")
+      ->check(CLI::Range(0.01, 0.9069))
+      ->capture_default_str();
+  return {sub, [options] {
+            const Study study = options->study.load();
+            if (options->print) {
+              fmt::print("{}", to_toml(study));
+            } else {
+              print_summary(study, options->packing);
+            }
+            if (!options->svg.empty()) {
+              write_file_atomically(options->svg, geometry::die_svg(study));
+              if (!options->print) fmt::print("Drew the die to {}\n", options->svg);
+            }
+            return 0;
+          }};
+}
+
+}  // namespace diefill::cli

@@ -1,0 +1,47 @@
+// diefill: die filling of metal powder, by DEM and by CFD, side by side.
+
+#include <fmt/format.h>
+
+#include <exception>
+
+#include "cli/commands.hpp"
+
+namespace diefill::cli {
+
+void StudyOptions::add_to(CLI::App& command) {
+  command.add_option("study", file, "Study file (TOML), e.g. studies/thesis-model1.toml")->required();
+  command.add_option("--set", assignments,
+                     "Override one key of the study, as section.key=value (repeatable), e.g. --set powder.friction=0.2");
+}
+
+Study StudyOptions::load() const {
+  std::vector<Override> overrides;
+  for (const std::string& a : assignments) overrides.push_back(Override::parse(a));
+  return load_study(file, overrides);
+}
+
+}  // namespace diefill::cli
+
+int main(int argc, char** argv) {
+  using namespace diefill::cli;
+  CLI::App app{"diefill: how loose metal powder fills a die, by DEM and by CFD, side by side.\n"
+               "Run 'diefill SUBCOMMAND --help' for the options of one subcommand."};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "diefill 0.1.0");
+  const std::vector<Command> commands{add_check_command(app)};
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    for (const Command& command : commands) {
+      if (command.app->parsed()) return command.run();
+    }
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "diefill: error: {}\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,14 @@
+# The shared die definition: study file -> validated Study, and the geometry
+# every method builds on (walls, inside test, rectangles, grid mask).
+add_library(diefill_geometry
+  outline.cpp
+  grid.cpp
+  study_file.cpp
+  svg.cpp
+  atomic_write.cpp
+)
+add_library(diefill::geometry ALIAS diefill_geometry)
+target_include_directories(diefill_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(diefill_geometry
+  PUBLIC Eigen3::Eigen
+  PRIVATE tomlplusplus::tomlplusplus fmt::fmt diefill_warnings)

@@ -1,0 +1,45 @@
+#include "geometry/grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace diefill::geometry {
+
+UniformGrid UniformGrid::covering(const Box& bounds, double spacing) {
+  if (!(spacing > 0.0)) throw std::invalid_argument("grid spacing must be positive");
+  UniformGrid grid;
+  grid.origin = bounds.min;
+  grid.spacing = spacing;
+  // The small allowance keeps a side that is a whole multiple of the spacing
+  // from gaining an extra sliver of a cell to round-off.
+  grid.nx = std::max(1, static_cast<int>(std::ceil(bounds.width() / spacing - 1e-9)));
+  grid.ny = std::max(1, static_cast<int>(std::ceil(bounds.height() / spacing - 1e-9)));
+  return grid;
+}
+
+Box UniformGrid::cell(int i, int j) const {
+  const Vec2 lo = origin + spacing * Vec2(i, j);
+  return {lo, lo + Vec2(spacing, spacing)};
+}
+
+std::vector<double> inside_fraction(const Outline& outline, const UniformGrid& grid) {
+  std::vector<double> fraction(grid.cell_count(), 0.0);
+  // Rectangles tile the outline without overlap, so adding each one's overlap
+  // with the cells it touches gives every cell's inside area exactly once.
+  for (const Box& r : outline.rectangles()) {
+    const int i0 = std::max(0, static_cast<int>(std::floor((r.min.x() - grid.origin.x()) / grid.spacing)));
+    const int j0 = std::max(0, static_cast<int>(std::floor((r.min.y() - grid.origin.y()) / grid.spacing)));
+    const int i1 = std::min(grid.nx - 1, static_cast<int>(std::floor((r.max.x() - grid.origin.x()) / grid.spacing)));
+    const int j1 = std::min(grid.ny - 1, static_cast<int>(std::floor((r.max.y() - grid.origin.y()) / grid.spacing)));
+    for (int j = j0; j <= j1; ++j) {
+      for (int i = i0; i <= i1; ++i) {
+        fraction[grid.index(i, j)] += overlap_area(r, grid.cell(i, j));
+      }
+    }
+  }
+  for (double& f : fraction) f = std::min(1.0, f / grid.cell_area());
+  return fraction;
+}
+
+}  // namespace diefill::geometry

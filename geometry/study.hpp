@@ -1,0 +1,143 @@
+#pragma once
+// A study: one die, one powder and how each method runs on them. Filled in one
+// place (study_file.cpp) from a TOML study file, SI units throughout, y up.
+// docs/study-file.md documents every key.
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "geometry/outline.hpp"
+
+namespace diefill {
+
+using geometry::Box;
+using geometry::Vec2;
+
+struct Region {
+  std::string name;
+  Box box;
+  bool operator==(const Region&) const = default;
+};
+
+struct Die {
+  geometry::Outline outline;
+  std::vector<Region> regions;  // in file order; names are unique
+  double depth = 0.0;           // extrusion depth for 3D runs; 0 in 2D
+  bool operator==(const Die&) const = default;
+};
+
+enum class DampingModel {
+  local,    // PFC local damping: -alpha |F_unbalanced| sign(v) per degree of freedom
+  viscous,  // normal dashpot set from a coefficient of restitution
+};
+
+struct Damping {
+  DampingModel model = DampingModel::local;
+  double coefficient = 0.7;  // local damping alpha
+  double restitution = 0.5;  // viscous: normal coefficient of restitution
+  bool operator==(const Damping&) const = default;
+};
+
+// Where the particles start (at rest, without overlap) and how many there are.
+struct Fill {
+  Box region;
+  std::optional<int> count;       // exactly one of count and packing is set
+  std::optional<double> packing;  // area fraction of the fill region to cover
+  bool operator==(const Fill&) const = default;
+};
+
+struct Powder {
+  double density = 7800.0;  // solid density, kg/m^3
+  double radius_min = 0.0, radius_max = 0.0;  // radii uniform in [min, max], m
+  double kn = 1e8, ks = 1e8;            // particle-particle stiffness, N/m
+  double kn_wall = 1e8, ks_wall = 1e8;  // particle-wall stiffness, N/m
+  double friction = 0.1;                // particle-particle Coulomb coefficient
+  double wall_friction = 0.3;           // particle-wall Coulomb coefficient
+  Damping damping;
+  Fill fill;
+
+  // Expected disk area for radii uniform in [radius_min, radius_max].
+  double mean_disk_area() const;
+  // Particle count: the given count, or the fill region's area times the
+  // packing over the mean disk area.
+  int particle_count() const;
+  bool operator==(const Powder&) const = default;
+};
+
+struct DemTimeStep {
+  double fixed = 1e-4;       // s, used for the first fixed_cycles cycles
+  long fixed_cycles = 1000;  // then adaptive: critical step times safety
+  double safety = 0.8;
+  bool operator==(const DemTimeStep&) const = default;
+};
+
+// The run ends at whichever limit comes first.
+struct DemEnd {
+  long cycles = 0;           // 0: no cycle limit
+  double time = 0.0;         // s; 0: no time limit
+  bool equilibrium = true;   // stop once the packing is at rest:
+  double force_ratio = 1e-3;     // mean unbalanced force / mean contact force below this
+  double kinetic_ratio = 1e-4;   // mean kinetic energy / mean (m g r) below this
+  bool operator==(const DemEnd&) const = default;
+};
+
+struct DemOutput {
+  double frame_interval = 0.05;       // s of simulated time between HDF5/VTK frames
+  double checkpoint_interval = 0.25;  // s of simulated time between checkpoints
+  bool vtk = true;                    // also write ParaView files per frame
+  bool operator==(const DemOutput&) const = default;
+};
+
+struct DemSettings {
+  unsigned seed = 1;   // particle generation; the same seed gives the same run
+  double skin = 0.0;   // Verlet skin, m; 0 picks 0.5 radius_min
+  DemTimeStep time_step;
+  DemEnd end;
+  DemOutput output;
+  bool operator==(const DemSettings&) const = default;
+};
+
+struct CfdSettings {
+  std::vector<std::string> models{"interfoam"};  // interfoam, kinetic, mixing
+  double cell_size = 0.0;       // m
+  double end_time = 1.0;        // s
+  double write_interval = 0.05; // s
+  double max_courant = 0.5;
+  double viscosity = 1.0;       // interfoam: dynamic viscosity of the powder phase, Pa s
+  double alpha_max = 0.62;      // kinetic: maximum (random close) packing fraction
+  double bulk_packing = 0.83;   // interfoam: powder density = bulk_packing * solid density
+  bool operator==(const CfdSettings&) const = default;
+};
+
+struct CompareSettings {
+  double spacing = 0.0;  // m; 0 takes the CFD cell size
+  bool operator==(const CompareSettings&) const = default;
+};
+
+struct Study {
+  std::string name;
+  std::string description;
+  Die die;
+  Powder powder;
+  DemSettings dem;
+  CfdSettings cfd;
+  CompareSettings compare;
+
+  // Provenance, not compared: where the study came from and its text.
+  std::filesystem::path source;
+  std::string text;
+
+  const Region* region(const std::string& name) const;
+  double dem_skin() const { return dem.skin > 0.0 ? dem.skin : 0.5 * powder.radius_min; }
+  double compare_spacing() const { return compare.spacing > 0.0 ? compare.spacing : cfd.cell_size; }
+
+  bool operator==(const Study& o) const {
+    return name == o.name && description == o.description && die == o.die &&
+           powder == o.powder && dem == o.dem && cfd == o.cfd && compare == o.compare;
+  }
+};
+
+}  // namespace diefill

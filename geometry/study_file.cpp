@@ -1,0 +1,636 @@
+#include "geometry/study_file.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <sstream>
+#include <toml++/toml.h>
+
+namespace diefill {
+
+namespace {
+
+// ---------------------------------------------------------------------------
+// Checked reading of one TOML table: every key is looked up through a
+// Section, which remembers which keys it knows so that finish() can reject
+// the ones it does not (a typo must not be ignored).
+// ---------------------------------------------------------------------------
+
+struct Context {
+  std::string file;
+  std::set<std::string> overridden;  // dotted keys that came from --set
+};
+
+std::string node_text(const toml::node& node) {
+  // Shortest text that reads back to the same double, as the user typed it.
+  if (node.is_floating_point()) return fmt::format("{}", *node.value<double>());
+  std::ostringstream out;
+  node.visit([&](auto&& n) { out << n; });
+  // Arrays and tables on one line, cut short: the line number points at the rest.
+  std::string text;
+  for (char c : out.str()) {
+    if (c == '\n') c = ' ';
+    if (c == ' ' && !text.empty() && text.back() == ' ') continue;
+    text += c;
+  }
+  return text.size() > 60 ? text.substr(0, 57) + "..." : text;
+}
+
+size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diagonal = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t above = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] != b[j - 1] ? 1 : 0)});
+      diagonal = above;
+    }
+  }
+  return row[b.size()];
+}
+
+class Section {
+ public:
+  Section(const toml::table& table, std::string path, const Context& context)
+      : table_(table), path_(std::move(path)), context_(context) {}
+
+  std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+
+  // "file:line:column" of a node, or where an override came from.
+  std::string where(const toml::node* node, const std::string& key) const {
+    if (node && node->source().begin.line > 0) {
+      return fmt::format("{}:{}:{}", context_.file, node->source().begin.line, node->source().begin.column);
+    }
+    if (context_.overridden.count(key_path(key))) return context_.file + " (--set " + key_path(key) + ")";
+    return context_.file;
+  }
+
+  [[noreturn]] void fail(const std::string& key, const std::string& what) const {
+    const toml::node* node = table_.get(key);
+    if (node) {
+      throw StudyError(fmt::format("{}: {} = {}: {}", where(node, key), key_path(key), node_text(*node), what));
+    }
+    throw StudyError(fmt::format("{}: {}: {}", where(&table_, key), key_path(key), what));
+  }
+
+  [[noreturn]] void fail_section(const std::string& what) const {
+    throw StudyError(fmt::format("{}: [{}]: {}", where(&table_, ""), path_, what));
+  }
+
+  // A required key is absent: a near-miss spelling in the file is the likelier
+  // mistake, so name that first.
+  [[noreturn]] void fail_missing(const std::string& key, const std::string& allowed) const {
+    for (auto&& [k, v] : table_) {
+      const std::string present(k.str());
+      const bool known = std::find(known_.begin(), known_.end(), present) != known_.end();
+      if (!known && present != key && edit_distance(present, key) <= 2) {
+        throw StudyError(fmt::format("{}: unknown key {}. Did you mean '{}'?", where(&v, present),
+                                     key_path(present), key));
+      }
+    }
+    fail(key, "missing; it is required (" + allowed + ").");
+  }
+
+  const toml::node* find(const std::string& key) {
+    known_.push_back(key);
+    return table_.get(key);
+  }
+  bool has(const std::string& key) {
+    return find(key) != nullptr;
+  }
+
+  using Check = std::function<bool(double)>;
+
+  double number(const std::string& key, std::optional<double> fallback, const Check& ok,
+                const std::string& allowed) {
+    const toml::node* node = find(key);
+    if (!node) {
+      if (!fallback) fail_missing(key, allowed);
+      return *fallback;
+    }
+    if (!node->is_number()) fail(key, "must be a number (" + allowed + ").");
+    const double v = node->is_integer() ? static_cast<double>(*node->value<int64_t>()) : *node->value<double>();
+    if (!std::isfinite(v) || !ok(v)) fail(key, "out of range: " + allowed + ".");
+    return v;
+  }
+
+  long integer(const std::string& key, std::optional<long> fallback, long min, long max,
+               const std::string& allowed) {
+    const toml::node* node = find(key);
+    if (!node) {
+      if (!fallback) fail_missing(key, allowed);
+      return *fallback;
+    }
+    if (!node->is_integer()) fail(key, "must be a whole number (" + allowed + ").");
+    const int64_t v = *node->value<int64_t>();
+    if (v < min || v > max) fail(key, "out of range: " + allowed + ".");
+    return static_cast<long>(v);
+  }
+
+  bool boolean(const std::string& key, bool fallback) {
+    const toml::node* node = find(key);
+    if (!node) return fallback;
+    if (!node->is_boolean()) fail(key, "must be true or false.");
+    return *node->value<bool>();
+  }
+
+  std::string text(const std::string& key, std::optional<std::string> fallback) {
+    const toml::node* node = find(key);
+    if (!node) {
+      if (!fallback) fail_missing(key, "a string");
+      return *fallback;
+    }
+    if (!node->is_string()) fail(key, "must be a string in quotes.");
+    return *node->value<std::string>();
+  }
+
+  std::string choice(const std::string& key, const std::string& fallback,
+                     const std::vector<std::string>& allowed) {
+    const std::string v = text(key, fallback);
+    if (std::find(allowed.begin(), allowed.end(), v) == allowed.end()) {
+      fail(key, "unknown value; allowed: " + fmt::format("{}", fmt::join(allowed, ", ")) + ".");
+    }
+    return v;
+  }
+
+  // A point written as [x, y].
+  Vec2 point(const toml::node& node, const std::string& key, const std::string& what) const {
+    const toml::array* a = node.as_array();
+    if (!a || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number()) {
+      fail(key, what + " must be a point [x, y] of two numbers in metres.");
+    }
+    auto get = [&](size_t i) {
+      const toml::node& n = (*a)[i];
+      return n.is_integer() ? static_cast<double>(*n.value<int64_t>()) : *n.value<double>();
+    };
+    const Vec2 p(get(0), get(1));
+    if (!std::isfinite(p.x()) || !std::isfinite(p.y())) fail(key, what + " must be finite.");
+    return p;
+  }
+
+  const toml::array& array(const std::string& key) {
+    const toml::node* node = find(key);
+    if (!node) fail_missing(key, "an array");
+    if (!node->is_array()) fail(key, "must be an array [ ... ].");
+    return *node->as_array();
+  }
+
+  // A box written as { min = [x, y], max = [x, y] }.
+  Box box(const std::string& key, const std::string& what) {
+    const toml::node* node = find(key);
+    if (!node) fail_missing(key, what + ", { min = [x, y], max = [x, y] }");
+    return box_from(*node, key, what);
+  }
+
+  Box box_from(const toml::node& node, const std::string& key, const std::string& what) const {
+    const toml::table* t = node.as_table();
+    if (!t) fail(key, what + " must be a table { min = [x, y], max = [x, y] }.");
+    Section s(*t, key_path(key), context_);
+    const toml::node* lo = s.find("min");
+    const toml::node* hi = s.find("max");
+    if (!lo || !hi) fail(key, what + " needs both min = [x, y] and max = [x, y].");
+    Box b{s.point(*lo, "min", "min"), s.point(*hi, "max", "max")};
+    s.finish();
+    if (!(b.min.x() < b.max.x() && b.min.y() < b.max.y())) {
+      fail(key, what + " must have min < max in x and y (a box of positive size).");
+    }
+    return b;
+  }
+
+  // A sub-table; an absent one reads as empty, so that every key takes its default.
+  Section section(const std::string& key, bool required = false) {
+    const toml::node* node = find(key);
+    if (!node) {
+      if (required) fail_missing(key, "a section [" + key_path(key) + "]");
+      return Section(empty_table(), key_path(key), context_);
+    }
+    if (!node->is_table()) fail(key, "must be a section (a table).");
+    return Section(*node->as_table(), key_path(key), context_);
+  }
+
+  // Rejects any key that was never asked for.
+  void finish() const {
+    for (auto&& [k, v] : table_) {
+      const std::string key(k.str());
+      if (std::find(known_.begin(), known_.end(), key) != known_.end()) continue;
+      std::string hint;
+      size_t best = 3;
+      for (const std::string& candidate : known_) {
+        const size_t d = edit_distance(key, candidate);
+        if (d < best) {
+          best = d;
+          hint = " Did you mean '" + candidate + "'?";
+        }
+      }
+      const std::string allowed =
+          known_.empty() ? "none" : fmt::format("{}", fmt::join(known_, ", "));
+      const std::string location = where(&v, key);
+      throw StudyError(fmt::format("{}: unknown key {}; allowed in {}: {}.{}", location, key_path(key),
+                                   path_.empty() ? "the top level" : "[" + path_ + "]", allowed, hint));
+    }
+  }
+
+  const toml::table& table() const { return table_; }
+
+ private:
+  static const toml::table& empty_table() {
+    static const toml::table empty;
+    return empty;
+  }
+  const toml::table& table_;
+  std::string path_;
+  const Context& context_;
+  std::vector<std::string> known_;
+};
+
+const auto positive = [](double v) { return v > 0.0; };
+const auto non_negative = [](double v) { return v >= 0.0; };
+
+// ---------------------------------------------------------------------------
+// The sections of a study file.
+// ---------------------------------------------------------------------------
+
+std::vector<int> edge_list(Section& die, const std::string& key, int edge_count) {
+  std::vector<int> edges;
+  if (!die.has(key)) return edges;
+  for (const toml::node& n : die.array(key)) {
+    if (!n.is_integer()) die.fail(key, "must list edge numbers (edge i runs from corner i to corner i+1).");
+    const int64_t e = *n.value<int64_t>();
+    if (e < 0 || e >= edge_count) {
+      die.fail(key, fmt::format("edge {} does not exist; the outline has edges 0 to {}.", e, edge_count - 1));
+    }
+    edges.push_back(static_cast<int>(e));
+  }
+  return edges;
+}
+
+Die read_die(Section die) {
+  const toml::array& ring = die.array("outline");
+  std::vector<Vec2> corners;
+  for (const toml::node& n : ring) corners.push_back(die.point(n, "outline", "each corner of the outline"));
+  if (corners.size() < 2 || corners.front() != corners.back()) {
+    die.fail("outline", fmt::format("the outline is not closed: the last corner must repeat the first ({}, {}), "
+                                    "so that the ring of corners is closed.",
+                                    corners.empty() ? 0.0 : corners.front().x(),
+                                    corners.empty() ? 0.0 : corners.front().y()));
+  }
+  corners.pop_back();
+  const int edge_count = static_cast<int>(corners.size());
+
+  std::vector<geometry::EdgeKind> kinds(edge_count, geometry::EdgeKind::wall);
+  for (int e : edge_list(die, "open_edges", edge_count)) kinds[e] = geometry::EdgeKind::atmosphere;
+  for (int e : edge_list(die, "vent_edges", edge_count)) {
+    if (kinds[e] != geometry::EdgeKind::wall) die.fail("vent_edges", fmt::format("edge {} is also in open_edges; an edge is one or the other.", e));
+    kinds[e] = geometry::EdgeKind::vent;
+  }
+
+  Die result;
+  try {
+    result.outline = geometry::Outline(corners, kinds);
+  } catch (const geometry::OutlineError& e) {
+    die.fail("outline", e.what());
+  }
+  if (std::none_of(kinds.begin(), kinds.end(), [](auto k) { return k != geometry::EdgeKind::wall; })) {
+    die.fail("open_edges", "the die has no edge open to the atmosphere or vent: list at least one edge in "
+                           "open_edges or vent_edges so that air can leave.");
+  }
+  result.depth = die.number("depth", 0.0, non_negative, "an extrusion depth >= 0 in metres (0: 2D)");
+
+  Section regions = die.section("regions");
+  for (auto&& [k, v] : regions.table()) {
+    const std::string name(k.str());
+    regions.find(name);
+    Region r{name, regions.box_from(v, name, "region '" + name + "'")};
+    const double inside = result.outline.area_inside(r.box);
+    if (inside < r.box.area() * (1.0 - 1e-9)) {
+      regions.fail(name, fmt::format("region '{}' reaches outside the die: only {:.4g} of its {:.4g} m^2 lie "
+                                     "inside the outline. Move it inside.", name, inside, r.box.area()));
+    }
+    result.regions.push_back(r);
+  }
+  regions.finish();
+  die.finish();
+  return result;
+}
+
+Damping read_damping(Section s) {
+  Damping d;
+  d.model = s.choice("model", "local", {"local", "viscous"}) == "local" ? DampingModel::local : DampingModel::viscous;
+  d.coefficient = s.number("coefficient", 0.7, [](double v) { return v >= 0.0 && v < 1.0; },
+                           "a local damping coefficient in [0, 1) (PFC's default is 0.7)");
+  d.restitution = s.number("restitution", 0.5, [](double v) { return v > 0.0 && v <= 1.0; },
+                           "a coefficient of restitution in (0, 1]");
+  s.finish();
+  return d;
+}
+
+Fill read_fill(Section s, const Die& die, const Powder& powder) {
+  Fill f;
+  f.region = s.box("region", "the fill region");
+  const double inside = die.outline.area_inside(f.region);
+  if (inside < f.region.area() * (1.0 - 1e-9)) {
+    s.fail("region", fmt::format("the fill region reaches outside the die: only {:.4g} of its {:.4g} m^2 lie "
+                                 "inside the outline. Move it inside.", inside, f.region.area()));
+  }
+  const bool has_count = s.has("count"), has_packing = s.has("packing");
+  if (has_count == has_packing) {
+    s.fail_section("give exactly one of count (number of particles) and packing (area fraction of the fill "
+                   "region to cover with particles).");
+  }
+  if (has_count) f.count = static_cast<int>(s.integer("count", std::nullopt, 1, 100'000'000, "a particle count >= 1"));
+  // Hexagonal packing of equal disks is the densest a plane can hold.
+  const double densest = M_PI / (2.0 * std::sqrt(3.0));
+  if (has_packing) {
+    f.packing = s.number("packing", std::nullopt, [&](double v) { return v > 0.0 && v <= densest; },
+                         fmt::format("an area fraction in (0, {:.4f}] (hexagonal packing)", densest));
+  }
+  if (f.count) {
+    const double needed = *f.count * powder.mean_disk_area() / f.region.area();
+    if (needed > densest) {
+      s.fail("count", fmt::format("{} particles would cover {:.3f} of the fill region, more than the densest "
+                                  "packing of disks ({:.4f}): enlarge the region or lower the count.",
+                                  *f.count, needed, densest));
+    }
+  }
+  s.finish();
+  return f;
+}
+
+Powder read_powder(Section s, const Die& die) {
+  Powder p;
+  p.density = s.number("density", std::nullopt, positive, "a solid density > 0 in kg/m^3");
+  p.radius_min = s.number("radius_min", std::nullopt, positive, "a radius > 0 in metres");
+  p.radius_max = s.number("radius_max", std::nullopt, positive, "a radius > 0 in metres");
+  if (p.radius_min > p.radius_max) {
+    s.fail("radius_min", fmt::format("is larger than radius_max = {}; radius_min must be <= radius_max.", p.radius_max));
+  }
+  p.kn = s.number("kn", 1e8, positive, "a normal stiffness > 0 in N/m");
+  p.ks = s.number("ks", 1e8, positive, "a shear stiffness > 0 in N/m");
+  p.kn_wall = s.number("kn_wall", p.kn, positive, "a normal stiffness > 0 in N/m");
+  p.ks_wall = s.number("ks_wall", p.ks, positive, "a shear stiffness > 0 in N/m");
+  p.friction = s.number("friction", 0.1, non_negative, "a friction coefficient >= 0");
+  p.wall_friction = s.number("wall_friction", 0.3, non_negative, "a friction coefficient >= 0");
+  p.damping = read_damping(s.section("damping"));
+  p.fill = read_fill(s.section("fill", true), die, p);
+  s.finish();
+  return p;
+}
+
+DemSettings read_dem(Section s) {
+  DemSettings d;
+  d.seed = static_cast<unsigned>(s.integer("seed", 1, 0, 4294967295L, "a whole number in [0, 2^32)"));
+  d.skin = s.number("skin", 0.0, non_negative, "a Verlet skin >= 0 in metres (0: half the smallest radius)");
+  {
+    Section t = s.section("time_step");
+    d.time_step.fixed = t.number("fixed", 1e-4, positive, "a time step > 0 in seconds");
+    d.time_step.fixed_cycles = t.integer("fixed_cycles", 1000, 0, 1'000'000'000'000L, "a cycle count >= 0");
+    d.time_step.safety = t.number("safety", 0.8, [](double v) { return v > 0.0 && v <= 1.0; },
+                                  "a safety factor in (0, 1] on the critical time step");
+    t.finish();
+  }
+  {
+    Section e = s.section("end");
+    d.end.cycles = e.integer("cycles", 0, 0, 1'000'000'000'000L, "a cycle count >= 0 (0: no limit)");
+    d.end.time = e.number("time", 0.0, non_negative, "a simulated time >= 0 in seconds (0: no limit)");
+    d.end.equilibrium = e.boolean("equilibrium", true);
+    d.end.force_ratio = e.number("force_ratio", 1e-3, positive, "a mean unbalanced force ratio > 0");
+    d.end.kinetic_ratio = e.number("kinetic_ratio", 1e-4, positive, "a kinetic energy ratio > 0");
+    if (d.end.cycles == 0 && d.end.time == 0.0) {
+      e.fail_section("give cycles or time (or both) as a limit, so that a run that never settles still ends.");
+    }
+    e.finish();
+  }
+  {
+    Section o = s.section("output");
+    d.output.frame_interval = o.number("frame_interval", 0.05, positive, "a simulated time > 0 in seconds");
+    d.output.checkpoint_interval = o.number("checkpoint_interval", 0.25, positive, "a simulated time > 0 in seconds");
+    d.output.vtk = o.boolean("vtk", true);
+    o.finish();
+  }
+  s.finish();
+  return d;
+}
+
+CfdSettings read_cfd(Section s) {
+  CfdSettings c;
+  c.models.clear();
+  const std::vector<std::string> known{"interfoam", "kinetic", "mixing"};
+  if (s.has("models")) {
+    for (const toml::node& n : s.array("models")) {
+      const auto name = n.value<std::string>();
+      if (!name || std::find(known.begin(), known.end(), *name) == known.end()) {
+        s.fail("models", "lists an unknown model; allowed: interfoam, kinetic, mixing.");
+      }
+      if (std::find(c.models.begin(), c.models.end(), *name) != c.models.end()) {
+        s.fail("models", "lists " + *name + " twice.");
+      }
+      c.models.push_back(*name);
+    }
+    if (c.models.empty()) s.fail("models", "is empty; list at least one of interfoam, kinetic, mixing.");
+  } else {
+    c.models = {"interfoam"};
+  }
+  c.cell_size = s.number("cell_size", std::nullopt, positive, "a cell size > 0 in metres");
+  c.end_time = s.number("end_time", 1.0, positive, "a simulated time > 0 in seconds");
+  c.write_interval = s.number("write_interval", 0.05, [&](double v) { return v > 0.0 && v <= c.end_time; },
+                              "a time > 0 and <= end_time in seconds");
+  c.max_courant = s.number("max_courant", 0.5, [](double v) { return v > 0.0 && v <= 5.0; },
+                           "a Courant number in (0, 5]");
+  c.viscosity = s.number("viscosity", 1.0, positive, "a dynamic viscosity > 0 in Pa s");
+  c.alpha_max = s.number("alpha_max", 0.62, [](double v) { return v > 0.0 && v < 1.0; },
+                         "a packing fraction in (0, 1)");
+  c.bulk_packing = s.number("bulk_packing", 0.83, [](double v) { return v > 0.0 && v < 1.0; },
+                            "a packing fraction in (0, 1)");
+  s.finish();
+  return c;
+}
+
+CompareSettings read_compare(Section s) {
+  CompareSettings c;
+  c.spacing = s.number("spacing", 0.0, non_negative, "a grid spacing >= 0 in metres (0: the CFD cell size)");
+  s.finish();
+  return c;
+}
+
+// Applies one override to the raw table, creating sections as needed.
+void apply_override(toml::table& root, const Override& o, const std::string& file) {
+  std::vector<std::string> parts;
+  std::stringstream ss(o.key);
+  for (std::string part; std::getline(ss, part, '.');) {
+    if (part.empty()) throw StudyError(file + ": --set " + o.key + ": the key has an empty part; write it as section.key.");
+    parts.push_back(part);
+  }
+  if (parts.empty()) throw StudyError(file + ": --set needs a key, as in --set powder.friction=0.2.");
+  toml::table* t = &root;
+  for (size_t i = 0; i + 1 < parts.size(); ++i) {
+    toml::node* n = t->get(parts[i]);
+    if (!n) {
+      t->insert(parts[i], toml::table{});
+      n = t->get(parts[i]);
+    }
+    if (!n->is_table()) throw StudyError(file + ": --set " + o.key + ": " + parts[i] + " is a value, not a section.");
+    t = n->as_table();
+  }
+  toml::node_view<toml::node> value;
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + o.value);
+  } catch (const toml::parse_error&) {
+    parsed = toml::table{{"v", o.value}};  // a bare word: take it as a string
+  }
+  t->insert_or_assign(parts.back(), *parsed.get("v"));
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+
+double Powder::mean_disk_area() const {
+  // E[r^2] for r uniform in [a, b] is (a^2 + ab + b^2) / 3.
+  const double a = radius_min, b = radius_max;
+  return M_PI * (a * a + a * b + b * b) / 3.0;
+}
+
+int Powder::particle_count() const {
+  if (fill.count) return *fill.count;
+  return static_cast<int>(std::floor(fill.packing.value_or(0.0) * fill.region.area() / mean_disk_area()));
+}
+
+const Region* Study::region(const std::string& wanted) const {
+  for (const Region& r : die.regions) {
+    if (r.name == wanted) return &r;
+  }
+  return nullptr;
+}
+
+Override Override::parse(const std::string& assignment) {
+  const auto eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw StudyError("--set " + assignment + ": write it as section.key=value, e.g. --set powder.friction=0.2.");
+  }
+  return {assignment.substr(0, eq), assignment.substr(eq + 1)};
+}
+
+Study parse_study(const std::string& text, const std::filesystem::path& file, const std::vector<Override>& overrides) {
+  Context context{file.string(), {}};
+  toml::table root;
+  try {
+    root = toml::parse(text, file.string());
+  } catch (const toml::parse_error& e) {
+    throw StudyError(fmt::format("{}:{}:{}: not valid TOML: {}", file.string(), e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+  std::string provenance = text;
+  for (const Override& o : overrides) {
+    apply_override(root, o, file.string());
+    context.overridden.insert(o.key);
+    provenance += "\n# --set " + o.key + "=" + o.value;
+  }
+
+  Section top(root, "", context);
+  Study study;
+  {
+    Section s = top.section("study");
+    study.name = s.text("name", file.stem().string());
+    study.description = s.text("description", "");
+    s.finish();
+  }
+  study.die = read_die(top.section("die", true));
+  study.powder = read_powder(top.section("powder", true), study.die);
+  study.dem = read_dem(top.section("dem", true));
+  study.cfd = read_cfd(top.section("cfd", true));
+  study.compare = read_compare(top.section("compare"));
+  top.finish();
+  study.source = file;
+  study.text = provenance;
+  return study;
+}
+
+Study load_study(const std::filesystem::path& file, const std::vector<Override>& overrides) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec)) {
+    throw StudyError(file.string() + ": no such study file. Give the path of a .toml study, e.g. studies/thesis-model1.toml.");
+  }
+  if (std::filesystem::is_directory(file, ec)) {
+    throw StudyError(file.string() + ": is a folder, not a study file.");
+  }
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw StudyError(file.string() + ": cannot be read (check its permissions).");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  return parse_study(buffer.str(), file, overrides);
+}
+
+// ---------------------------------------------------------------------------
+
+namespace {
+
+toml::array point_array(const Vec2& p) { return toml::array{p.x(), p.y()}; }
+
+toml::table box_table(const Box& b) {
+  return toml::table{{"min", point_array(b.min)}, {"max", point_array(b.max)}};
+}
+
+}  // namespace
+
+std::string to_toml(const Study& s) {
+  toml::table root;
+  root.insert("study", toml::table{{"name", s.name}, {"description", s.description}});
+
+  toml::array ring, open, vent;
+  for (const Vec2& v : s.die.outline.vertices()) ring.push_back(point_array(v));
+  if (!s.die.outline.vertices().empty()) ring.push_back(point_array(s.die.outline.vertices().front()));
+  for (const auto& e : s.die.outline.edges()) {
+    if (e.kind == geometry::EdgeKind::atmosphere) open.push_back(e.index);
+    if (e.kind == geometry::EdgeKind::vent) vent.push_back(e.index);
+  }
+  toml::table regions;
+  for (const Region& r : s.die.regions) regions.insert(r.name, box_table(r.box));
+  root.insert("die", toml::table{{"outline", ring}, {"open_edges", open}, {"vent_edges", vent},
+                                 {"depth", s.die.depth}, {"regions", regions}});
+
+  const Powder& p = s.powder;
+  toml::table fill{{"region", box_table(p.fill.region)}};
+  if (p.fill.count) fill.insert("count", *p.fill.count);
+  if (p.fill.packing) fill.insert("packing", *p.fill.packing);
+  root.insert("powder",
+              toml::table{{"density", p.density}, {"radius_min", p.radius_min}, {"radius_max", p.radius_max},
+                          {"kn", p.kn}, {"ks", p.ks}, {"kn_wall", p.kn_wall}, {"ks_wall", p.ks_wall},
+                          {"friction", p.friction}, {"wall_friction", p.wall_friction},
+                          {"damping", toml::table{{"model", p.damping.model == DampingModel::local ? "local" : "viscous"},
+                                                  {"coefficient", p.damping.coefficient},
+                                                  {"restitution", p.damping.restitution}}},
+                          {"fill", fill}});
+
+  const DemSettings& d = s.dem;
+  root.insert("dem", toml::table{
+      {"seed", static_cast<int64_t>(d.seed)}, {"skin", d.skin},
+      {"time_step", toml::table{{"fixed", d.time_step.fixed}, {"fixed_cycles", static_cast<int64_t>(d.time_step.fixed_cycles)},
+                                {"safety", d.time_step.safety}}},
+      {"end", toml::table{{"cycles", static_cast<int64_t>(d.end.cycles)}, {"time", d.end.time},
+                          {"equilibrium", d.end.equilibrium}, {"force_ratio", d.end.force_ratio},
+                          {"kinetic_ratio", d.end.kinetic_ratio}}},
+      {"output", toml::table{{"frame_interval", d.output.frame_interval},
+                             {"checkpoint_interval", d.output.checkpoint_interval}, {"vtk", d.output.vtk}}}});
+
+  toml::array models;
+  for (const std::string& m : s.cfd.models) models.push_back(m);
+  root.insert("cfd", toml::table{{"models", models}, {"cell_size", s.cfd.cell_size}, {"end_time", s.cfd.end_time},
+                                 {"write_interval", s.cfd.write_interval}, {"max_courant", s.cfd.max_courant},
+                                 {"viscosity", s.cfd.viscosity}, {"alpha_max", s.cfd.alpha_max},
+                                 {"bulk_packing", s.cfd.bulk_packing}});
+  root.insert("compare", toml::table{{"spacing", s.compare.spacing}});
+
+  std::ostringstream out;
+  out << "# Resolved study " << s.name << " (every key, defaults filled in), from " << s.source.string() << "\n";
+  out << root << "\n";
+  return out.str();
+}
+
+}  // namespace diefill

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# Shows that `diefill check` validates the shipped studies, draws the die, prints a
+# resolved study that checks again, and turns bad input into one clear message and a
+# non-zero exit without writing anything.
+set -u
+diefill=$1
+source_dir=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+
+# expect_error NAME PATTERN -- ARGS...: the command fails and stderr matches PATTERN.
+expect_error() {
+  local name=$1 pattern=$2; shift 3
+  if "$diefill" "$@" >"$work/out" 2>"$work/err"; then
+    fail "$name: exited 0"
+  elif ! grep -qE -- "$pattern" "$work/err"; then
+    fail "$name: stderr lacks /$pattern/: $(cat "$work/err")"
+  fi
+}
+
+for study in thesis-model1 thesis-model2 ci-small; do
+  "$diefill" check "$source_dir/studies/$study.toml" --svg "$work/$study.svg" >"$work/out" 2>&1 || fail "$study: check failed: $(cat "$work/out")"
+  grep -q "Study is valid" "$work/out" || fail "$study: no summary"
+  grep -q "<svg" "$work/$study.svg" || fail "$study: no SVG drawn"
+  # The resolved study is itself a valid study describing the same thing.
+  "$diefill" check "$source_dir/studies/$study.toml" --print >"$work/$study.resolved.toml" || fail "$study: --print failed"
+  "$diefill" check "$work/$study.resolved.toml" --print >"$work/$study.resolved2.toml" || fail "$study: printed study does not load"
+  diff <(tail -n +2 "$work/$study.resolved.toml") <(tail -n +2 "$work/$study.resolved2.toml") >/dev/null ||
+    fail "$study: printing is not stable under a load-print round trip"
+done
+
+model1="$source_dir/studies/thesis-model1.toml"
+grep -q "Particles: 1100" <("$diefill" check "$model1") || fail "model 1 does not report 1100 particles"
+grep -q "1267" <("$diefill" check "$model1" --set powder.fill.count=1267) || fail "--set did not change the count"
+
+expect_error missing-file "no such study file" -- check "$work/nope.toml"
+expect_error unknown-override "unknown key powder.frction" -- check "$model1" --set powder.frction=0.2
+expect_error bad-override "powder.friction = -1" -- check "$model1" --set powder.friction=-1
+expect_error malformed-override "section.key=value" -- check "$model1" --set powder.friction
+printf '[die]\noutline = [[0,0],[1,0],[1,1]]\n' >"$work/open.toml"
+expect_error not-closed "open.toml.*not closed" -- check "$work/open.toml"
+sed 's/\[0.34, 0.25\],  # 7/[0.34, 0.26],  # 7/' "$model1" >"$work/slanted.toml"
+expect_error slanted "slanted.toml:.*edge 7.*not axis-parallel" -- check "$work/slanted.toml"
+# An unwritable SVG path is reported and nothing is left behind.
+expect_error unwritable-svg "cannot write $work/no/such/dir/die.svg" -- check "$model1" --svg "$work/no/such/dir/die.svg"
+[ -z "$(ls "$work" | grep '\.tmp\.')" ] || fail "a temporary file was left behind"
+
+if [ $failures -gt 0 ]; then echo "$failures check(s) failed"; exit 1; fi
+echo "all check-command tests passed"
