@@ -40,6 +40,7 @@ if(DIEFILL_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()
 
+add_subdirectory(io)
 add_subdirectory(geometry)
 add_subdirectory(dem)
 add_subdirectory(cli)

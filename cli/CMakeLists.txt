@@ -3,4 +3,4 @@ add_executable(diefill
   main.cpp
   check_command.cpp
 )
-target_link_libraries(diefill PRIVATE diefill::geometry CLI11::CLI11 fmt::fmt diefill_warnings)
+target_link_libraries(diefill PRIVATE diefill::geometry diefill::io CLI11::CLI11 fmt::fmt diefill_warnings)

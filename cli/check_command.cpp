@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
-#include "geometry/atomic_write.hpp"
+#include "io/atomic_write.hpp"
 #include "geometry/svg.hpp"
 
 namespace diefill::cli {
@@ -76,7 +76,7 @@ Command add_check_command(CLI::App& app) {
               print_summary(study, options->packing);
             }
             if (!options->svg.empty()) {
-              write_file_atomically(options->svg, geometry::die_svg(study));
+              io::write_file_atomically(options->svg, geometry::die_svg(study));
               if (!options->print) fmt::print("Drew the die to {}\n", options->svg);
             }
             return 0;

@@ -5,7 +5,6 @@ add_library(diefill_geometry
   grid.cpp
   study_file.cpp
   svg.cpp
-  atomic_write.cpp
 )
 add_library(diefill::geometry ALIAS diefill_geometry)
 target_include_directories(diefill_geometry PUBLIC ${PROJECT_SOURCE_DIR})

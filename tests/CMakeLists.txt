@@ -1,4 +1,5 @@
 include(GoogleTest)
+add_subdirectory(io)
 add_subdirectory(geometry)
 add_subdirectory(dem)
 add_subdirectory(cli)

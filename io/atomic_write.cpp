@@ -1,4 +1,4 @@
-#include "geometry/atomic_write.hpp"
+#include "io/atomic_write.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace diefill {
+namespace diefill::io {
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
   const std::filesystem::path temporary = path.string() + ".tmp." + std::to_string(::getpid());
@@ -39,4 +39,4 @@ void write_file_atomically(const std::filesystem::path& path, std::string_view c
   if (::rename(temporary.c_str(), path.c_str()) != 0) fail("rename failed");
 }
 
-}  // namespace diefill
+}  // namespace diefill::io

@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <string_view>
 
-namespace diefill {
+namespace diefill::io {
 
 // Throws std::runtime_error naming the path when the file cannot be written.
 void write_file_atomically(const std::filesystem::path& path, std::string_view content);
 
-}  // namespace diefill
+}  // namespace diefill::io
