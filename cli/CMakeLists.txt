@@ -2,5 +2,6 @@
 add_executable(diefill
   main.cpp
   check_command.cpp
+  dem_command.cpp
 )
-target_link_libraries(diefill PRIVATE diefill::geometry diefill::io CLI11::CLI11 fmt::fmt diefill_warnings)
+target_link_libraries(diefill PRIVATE diefill::geometry diefill::io diefill::dem_io CLI11::CLI11 fmt::fmt diefill_warnings)

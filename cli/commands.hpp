@@ -25,5 +25,6 @@ struct StudyOptions {
 };
 
 Command add_check_command(CLI::App& app);
+Command add_dem_command(CLI::App& app);
 
 }  // namespace diefill::cli

@@ -1,1 +1,20 @@
+# The native DEM solver: particles, contact laws, walls, neighbour search,
+# time stepping, particle generation and checkpoints.
+add_library(diefill_dem
+  walls.cpp
+  neighbour_list.cpp
+  settings.cpp
+  generation.cpp
+  simulation.cpp
+)
+add_library(diefill::dem ALIAS diefill_dem)
+target_include_directories(diefill_dem PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(diefill_dem
+  PUBLIC diefill::geometry Eigen3::Eigen
+  PRIVATE fmt::fmt diefill_warnings)
+# sqrt without the errno branch: the contact loop takes one per contact.
+target_compile_options(diefill_dem PRIVATE -fno-math-errno)
 
+# Throughput on a model-1-like settling bed (particle-steps per second).
+add_executable(dem_throughput throughput.cpp)
+target_link_libraries(dem_throughput PRIVATE diefill::dem fmt::fmt diefill_warnings)

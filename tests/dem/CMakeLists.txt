@@ -1,0 +1,18 @@
+# DEM solver tests: unit checks of the contact law and walls, verification
+# against closed forms (free fall, impacts, friction, time step, packing),
+# generation, checkpoints and leak detection.
+add_executable(dem_tests
+  contact_law_test.cpp
+  walls_test.cpp
+  free_fall_test.cpp
+  impact_test.cpp
+  friction_test.cpp
+  time_step_test.cpp
+  generation_test.cpp
+  packing_test.cpp
+  run_test.cpp
+)
+target_link_libraries(dem_tests PRIVATE diefill::dem fmt::fmt GTest::gtest_main diefill_warnings)
+target_compile_definitions(dem_tests PRIVATE
+  DIEFILL_STUDIES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../studies")
+gtest_discover_tests(dem_tests TEST_PREFIX "dem." DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,55 @@
+// diefill dem STUDY: run the DEM solver on a study, with frames, checkpoints and progress.
+
+#include <fmt/format.h>
+
+#include <memory>
+
+#include "cli/commands.hpp"
+#include "dem/io/run.hpp"
+
+namespace diefill::cli {
+
+namespace {
+
+struct DemOptions {
+  StudyOptions study;
+  std::string out;
+  int threads = 1;
+  bool resume = false;
+  bool quiet = false;
+};
+
+}  // namespace
+
+Command add_dem_command(CLI::App& app) {
+  auto options = std::make_shared<DemOptions>();
+  CLI::App* sub = app.add_subcommand("dem", "Run the DEM solver on a study: frames, ParaView files, checkpoints");
+  options->study.add_to(*sub);
+  sub->add_option("--out", options->out, "Output folder (default: out/STUDY/dem)");
+  sub->add_option("--threads", options->threads, "Threads (the 2D solver runs on one for now)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_flag("--resume", options->resume, "Go on from the last checkpoint of a killed or interrupted run");
+  sub->add_flag("--quiet", options->quiet, "No progress line");
+  return {sub, [options] {
+            const Study study = options->study.load();
+            dem::RunOptions run;
+            run.out_dir = options->out.empty() ? std::filesystem::path("out") / study.name / "dem" : std::filesystem::path(options->out);
+            run.resume = options->resume;
+            run.quiet = options->quiet;
+            const dem::RunSummary s = dem::run_study(study, run);
+            if (s.interrupted) {
+              fmt::print("Interrupted at cycle {} (t = {:.4g} s); checkpoint written. Go on with: diefill dem {} --resume\n",
+                         s.cycles, s.time, options->study.file);
+              return 130;
+            }
+            fmt::print("DEM {}: {} particles, {} cycles, t = {:.4g} s, ended by {}; {:.2f} s wall, {:.3g} particle-steps/s\n",
+                       study.name, s.particles, s.cycles, s.time, s.end_reason, s.wall_seconds,
+                       s.particle_steps_per_second);
+            fmt::print("Output: {} ({} frames; ParaView: {}/vtk/particles.pvd)\n", run.out_dir.string(), s.frames,
+                       run.out_dir.string());
+            return 0;
+          }};
+}
+
+}  // namespace diefill::cli

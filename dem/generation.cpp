@@ -1,0 +1,108 @@
+#include "dem/generation.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include "dem/walls.hpp"
+
+namespace diefill::dem {
+
+namespace {
+
+using Vec2 = Dimension<2>::Vec;
+
+// Distance from a point to the nearest outline edge (open edges included, so
+// nothing starts poking out of the top either).
+double distance_to_outline(const geometry::Outline& outline, const Vec2& p) {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const geometry::Edge& e : outline.edges()) nearest = std::min(nearest, distance_to_segment(p, e.a, e.b));
+  return nearest;
+}
+
+// All-pairs overlap check: the lattice guarantees none; this makes sure the
+// guarantee holds (O(N^2), about 0.1 s for 15 000 particles, once per run).
+void check_no_overlap(const Particles<2>& particles) {
+  const std::size_t n = particles.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double reach = particles.radius[i] + particles.radius[j];
+      if ((particles.position[i] - particles.position[j]).squaredNorm() < reach * reach) {
+        throw std::runtime_error(fmt::format("generated particles {} and {} overlap; this is a bug in the generator.",
+                                             particles.id[i], particles.id[j]));
+      }
+    }
+  }
+}
+
+}  // namespace
+
+Particles<2> generate_particles(const geometry::Outline& outline, const GenerationSpec& spec) {
+  if (spec.count < 0) throw std::runtime_error("the particle count must not be negative.");
+  if (!(spec.radius_min > 0.0) || spec.radius_max < spec.radius_min) {
+    throw std::runtime_error(fmt::format("particle radii must satisfy 0 < radius_min <= radius_max, got {} and {}.",
+                                         spec.radius_min, spec.radius_max));
+  }
+  const double gap = spec.gap_fraction * spec.radius_min;
+  const double pitch = 2.0 * spec.radius_max + gap;
+  // A triangular lattice of pitch 2 r_max + gap (15 % more sites than a square
+  // one, which model 1's fill needs), inset from the region by r_max + gap and
+  // kept r_max + gap from the outline. A particle of radius r moves off its
+  // site by at most r_max - r (its slack), so it stays r + gap from the outline
+  // and r_i + r_j + gap from its neighbours.
+  const double clearance = spec.radius_max + gap;
+  const double row_pitch = 0.5 * std::sqrt(3.0) * pitch;
+
+  const geometry::Box& box = spec.region;
+  std::vector<Vec2> sites;
+  for (int row = 0;; ++row) {  // top row first, left to right
+    const double y = box.max.y() - clearance - row * row_pitch;
+    if (y < box.min.y() + clearance) break;
+    const double x0 = box.min.x() + clearance + (row % 2 == 1 ? 0.5 * pitch : 0.0);
+    for (int column = 0;; ++column) {
+      const double x = x0 + column * pitch;
+      if (x > box.max.x() - clearance) break;
+      const Vec2 site(x, y);
+      if (outline.contains(site) && distance_to_outline(outline, site) >= clearance) sites.push_back(site);
+    }
+  }
+  if (static_cast<int>(sites.size()) < spec.count) {
+    throw std::runtime_error(fmt::format(
+        "the fill region ({}, {}) to ({}, {}) holds {} particles of radius up to {} m on a triangular lattice of "
+        "pitch {} m, but {} were asked for: make the fill region larger or ask for fewer particles.",
+        box.min.x(), box.min.y(), box.max.x(), box.max.y(), sites.size(), spec.radius_max, pitch, spec.count));
+  }
+
+  std::mt19937_64 random(spec.seed);
+  Particles<2> particles;
+  for (int k = 0; k < spec.count; ++k) {
+    const double r = spec.radius_min + (spec.radius_max - spec.radius_min) * uniform01(random());
+    const double per_axis = (spec.radius_max - r) / std::sqrt(2.0);  // |jitter| <= slack
+    const double jx = (2.0 * uniform01(random()) - 1.0) * per_axis;
+    const double jy = (2.0 * uniform01(random()) - 1.0) * per_axis;
+    const Vec2 x = sites[static_cast<std::size_t>(k)] + Vec2(jx, jy);
+    if (!outline.contains(x) || distance_to_outline(outline, x) < r) {
+      throw std::runtime_error(fmt::format("generated particle {} at ({}, {}) lies outside the die outline; "
+                                           "this is a bug in the generator.", k, x.x(), x.y()));
+    }
+    particles.add(k, x, r, spec.density);
+  }
+  check_no_overlap(particles);
+  return particles;
+}
+
+Particles<2> generate_particles(const Study& study) {
+  GenerationSpec spec;
+  spec.region = study.powder.fill.region;
+  spec.count = study.powder.particle_count();
+  spec.radius_min = study.powder.radius_min;
+  spec.radius_max = study.powder.radius_max;
+  spec.density = study.powder.density;
+  spec.seed = study.dem.seed;
+  return generate_particles(study.die.outline, spec);
+}
+
+}  // namespace diefill::dem

@@ -1,0 +1,35 @@
+#pragma once
+// Initial particles: at rest, without overlap, on a triangular lattice in the
+// fill region, filled from the top row down. Radii are uniform in [r_min, r_max]
+// from a seeded std::mt19937_64 through our own uniform mapping, so the same
+// seed gives the same particles on every standard library.
+
+#include <cstdint>
+
+#include "dem/particles.hpp"
+#include "geometry/study.hpp"
+
+namespace diefill::dem {
+
+struct GenerationSpec {
+  geometry::Box region;
+  int count = 0;
+  double radius_min = 0.0, radius_max = 0.0;
+  double density = 0.0;
+  std::uint64_t seed = 1;
+  // Clearance between lattice neighbours and to the outline, as a fraction of radius_min.
+  double gap_fraction = 0.1;
+};
+
+// Throws std::runtime_error when the region holds fewer lattice sites than
+// `count` (saying how many fit), or when a generated particle would lie
+// outside the outline or overlap another.
+Particles<2> generate_particles(const geometry::Outline& outline, const GenerationSpec& spec);
+
+// The study's fill: study.powder.particle_count() particles, seed study.dem.seed.
+Particles<2> generate_particles(const Study& study);
+
+// A number in [0, 1) from the top 53 bits of one draw (identical everywhere).
+inline double uniform01(std::uint64_t draw) { return static_cast<double>(draw >> 11) * 0x1.0p-53; }
+
+}  // namespace diefill::dem

@@ -1,0 +1,30 @@
+#pragma once
+// Checkpoints: the whole solver state plus the output bookkeeping, from which
+// `diefill dem --resume` goes on to the same final state bit for bit.
+// checkpoint.h5 is written whole under a temporary name; the one it replaces
+// is kept as checkpoint.previous.h5 until the new one is complete.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "dem/state.hpp"
+
+namespace diefill::dem {
+
+struct Checkpoint {
+  SimulationState<2> state;
+  int next_frame = 0;                // index of the next frame to write
+  std::vector<double> frame_times;   // times of the frames written so far
+  double next_checkpoint_time = 0.0;
+  std::string study_text;            // the study it belongs to (resume refuses another)
+  double wall_seconds = 0.0;         // run time so far, for the summary
+};
+
+std::filesystem::path checkpoint_path(const std::filesystem::path& dem_dir);
+
+void write_checkpoint(const std::filesystem::path& dem_dir, const Checkpoint& checkpoint);
+// Throws std::runtime_error naming the file when there is none or it is unreadable.
+Checkpoint read_checkpoint(const std::filesystem::path& dem_dir);
+
+}  // namespace diefill::dem

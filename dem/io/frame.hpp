@@ -1,0 +1,41 @@
+#pragma once
+// One output frame of a DEM run: the particles and their contacts at one
+// instant, written as an HDF5 file (the data the compare tool and the plots
+// read) and as ParaView files (particles, and contact force chains as lines).
+//
+// Frames are separate files, frames/frame_NNNNNN.h5, each written whole under a
+// temporary name and renamed: a killed run leaves only complete frames, and a
+// resumed run rewrites frames after its checkpoint under the same names, so no
+// frame is missing or duplicated. docs/dem-output.md describes the layout.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "dem/particles.hpp"
+#include "dem/state.hpp"
+#include "geometry/study.hpp"
+
+namespace diefill::dem {
+
+struct FrameInfo {
+  int index = 0;
+  double time = 0.0;
+  long cycle = 0;
+  double dt = 0.0;
+  double kinetic_energy = 0.0;
+  std::string end_reason;  // "running" except in the last frame
+};
+
+std::filesystem::path frame_path(const std::filesystem::path& dem_dir, int index);
+
+// Writes frames/frame_NNNNNN.h5 (particles in id order) with the study's text as provenance.
+void write_frame_hdf5(const std::filesystem::path& dem_dir, const Study& study, const FrameInfo& info,
+                      const Particles<2>& particles, const std::vector<ContactRecord<2>>& contacts);
+
+// Writes vtk/particles_NNNNNN.vtp and vtk/contacts_NNNNNN.vtp, and rewrites the
+// two .pvd series files listing every frame up to this one.
+void write_frame_vtk(const std::filesystem::path& dem_dir, const FrameInfo& info, const Particles<2>& particles,
+                     const std::vector<ContactRecord<2>>& contacts, const std::vector<double>& frame_times);
+
+}  // namespace diefill::dem

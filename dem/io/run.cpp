@@ -1,0 +1,195 @@
+#include "dem/io/run.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+
+#include "dem/io/checkpoint.hpp"
+#include "dem/io/frame.hpp"
+#include "dem/simulation.hpp"
+#include "io/atomic_write.hpp"
+
+namespace diefill::dem {
+
+namespace {
+
+std::atomic<int> stop_signal{0};
+extern "C" void on_stop_signal(int signal) { stop_signal = signal; }
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// Fails early, with the folder's name, when the output cannot be written.
+void prepare_output(const std::filesystem::path& dir, bool resume) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create the output folder " + dir.string() + ": " + ec.message() + ".");
+  const auto probe = dir / ".write-test";
+  try {
+    io::write_file_atomically(probe, "");
+  } catch (const std::exception&) {
+    throw std::runtime_error("the output folder " + dir.string() + " is not writable; give another with --out.");
+  }
+  std::filesystem::remove(probe, ec);
+  // A killed run may leave temporaries (never a half-written file under a final name).
+  for (const auto& sub : {dir, dir / "frames", dir / "vtk"}) {
+    if (!std::filesystem::is_directory(sub, ec)) continue;
+    for (const auto& entry : std::filesystem::directory_iterator(sub, ec)) {
+      if (entry.path().filename().string().find(".tmp.") != std::string::npos) std::filesystem::remove(entry.path(), ec);
+    }
+  }
+  if (!resume) {
+    // A fresh run replaces a previous run's output rather than mixing with it.
+    for (const char* stale : {"frames", "vtk"}) std::filesystem::remove_all(dir / stale, ec);
+    for (const char* stale : {"checkpoint.h5", "checkpoint.previous.h5", "summary.json"}) {
+      std::filesystem::remove(dir / stale, ec);
+    }
+  }
+}
+
+class Progress {
+ public:
+  Progress(const Study& study, bool quiet) : study_(study), quiet_(quiet), terminal_(::isatty(STDERR_FILENO)) {}
+
+  void update(const Simulation<2>& sim, double wall_seconds, long steps_done, bool force = false) {
+    if (quiet_) return;
+    const double since_last = wall_seconds - last_print_;
+    if (!force && since_last < (terminal_ ? 0.5 : 10.0)) return;
+    last_print_ = wall_seconds;
+    const double rate = wall_seconds > 0 ? steps_done * double(sim.particles().size()) / wall_seconds : 0.0;
+    std::string eta = "-";
+    if (study_.dem.end.time > 0 && sim.time() > start_time_ && wall_seconds > 0) {
+      const double sim_rate = (sim.time() - start_time_) / wall_seconds;
+      eta = fmt::format("{:.0f} s", (study_.dem.end.time - sim.time()) / sim_rate);
+    }
+    const std::string line =
+        fmt::format("cycle {:>9}  t {:.4f}/{:g} s  dt {:.2e} s  KE {:.3e} J  force ratio {:.1e}  {:.2e} particle-steps/s  ETA {}",
+                    sim.cycle(), sim.time(), study_.dem.end.time, sim.dt(), sim.kinetic_energy(),
+                    sim.balance().force_ratio, rate, eta);
+    if (terminal_) {
+      fmt::print(stderr, "\r{:<150}", line);
+      std::fflush(stderr);
+    } else {
+      fmt::print(stderr, "{}\n", line);
+    }
+  }
+  void start_at(double time) { start_time_ = time; }
+  void finish() {
+    if (!quiet_ && terminal_) fmt::print(stderr, "\n");
+  }
+
+ private:
+  const Study& study_;
+  bool quiet_, terminal_;
+  double last_print_ = -1e9;
+  double start_time_ = 0.0;
+};
+
+}  // namespace
+
+RunSummary run_study(const Study& study, const RunOptions& options) {
+  const auto& dir = options.out_dir;
+  prepare_output(dir, options.resume);
+
+  Simulation<2> sim(study);
+  Checkpoint book;  // output bookkeeping, saved with every checkpoint
+  book.study_text = study.text;
+  book.next_checkpoint_time = study.dem.output.checkpoint_interval;
+  if (options.resume) {
+    book = read_checkpoint(dir);
+    if (book.study_text != study.text) {
+      throw std::runtime_error("the checkpoint in " + dir.string() + " belongs to another version of study " +
+                               study.name + " (its text or --set overrides differ); run without --resume to start afresh.");
+    }
+    sim.restore(book.state);
+  }
+
+  const auto start = Clock::now();
+  const double wall_before = book.wall_seconds;
+  const long first_cycle = sim.cycle();
+  auto save_checkpoint = [&] {
+    book.state = sim.snapshot();
+    book.wall_seconds = wall_before + seconds_since(start);
+    write_checkpoint(dir, book);
+  };
+  long last_frame_cycle = -1;
+  auto write_frame = [&] {
+    FrameInfo info{book.next_frame, sim.time(), sim.cycle(), sim.dt(), sim.kinetic_energy(),
+                   to_string(sim.end_reason())};
+    const auto contacts = sim.contacts();
+    book.frame_times.push_back(sim.time());
+    write_frame_hdf5(dir, study, info, sim.particles(), contacts);
+    if (study.dem.output.vtk) write_frame_vtk(dir, info, sim.particles(), contacts, book.frame_times);
+    ++book.next_frame;
+    last_frame_cycle = sim.cycle();
+  };
+
+  stop_signal = 0;
+  auto previous_int = std::signal(SIGINT, on_stop_signal);
+  auto previous_term = std::signal(SIGTERM, on_stop_signal);
+  struct RestoreSignals {
+    void (*i)(int), (*t)(int);
+    ~RestoreSignals() {
+      std::signal(SIGINT, i);
+      std::signal(SIGTERM, t);
+    }
+  } restore_signals{previous_int, previous_term};
+
+  Progress progress(study, options.quiet);
+  progress.start_at(sim.time());
+  const double frame_interval = study.dem.output.frame_interval;
+  RunSummary summary;
+  // The order inside one pass (frame, end, checkpoint, step) is the same in a
+  // fresh and a resumed run, so both take the same steps.
+  while (true) {
+    if (sim.time() >= book.next_frame * frame_interval * (1.0 - 1e-12)) write_frame();
+    if (sim.end_reason() != EndReason::running) break;
+    if (sim.time() >= book.next_checkpoint_time) {
+      save_checkpoint();
+      book.next_checkpoint_time += study.dem.output.checkpoint_interval;
+    }
+    if (stop_signal != 0) {
+      save_checkpoint();
+      summary.interrupted = true;
+      break;
+    }
+    sim.step();
+    progress.update(sim, seconds_since(start), sim.cycle() - first_cycle);
+  }
+  progress.update(sim, seconds_since(start), sim.cycle() - first_cycle, true);
+  progress.finish();
+
+  if (!summary.interrupted) {
+    if (last_frame_cycle != sim.cycle()) write_frame();  // the final state is always a frame
+    save_checkpoint();
+  }
+  summary.particles = sim.particles().size();
+  summary.cycles = sim.cycle();
+  summary.time = sim.time();
+  summary.end_reason = summary.interrupted ? "interrupted" : to_string(sim.end_reason());
+  summary.frames = book.next_frame;
+  summary.wall_seconds = seconds_since(start);
+  summary.particle_steps_per_second =
+      summary.wall_seconds > 0 ? double(sim.cycle() - first_cycle) * double(summary.particles) / summary.wall_seconds : 0.0;
+  if (!summary.interrupted) {
+    const nlohmann::json json{{"study", study.name},
+                              {"particles", summary.particles},
+                              {"cycles", summary.cycles},
+                              {"time", summary.time},
+                              {"end_reason", summary.end_reason},
+                              {"frames", summary.frames},
+                              {"wall_seconds_total", wall_before + summary.wall_seconds},
+                              {"particle_steps_per_second", summary.particle_steps_per_second},
+                              {"resumed", options.resume}};
+    io::write_file_atomically(dir / "summary.json", json.dump(2) + "\n");
+  }
+  return summary;
+}
+
+}  // namespace diefill::dem

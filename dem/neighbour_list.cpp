@@ -1,0 +1,115 @@
+#include "dem/neighbour_list.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+namespace diefill::dem {
+
+template <int dim>
+void NeighbourList<dim>::rebuild(const std::vector<Vec>& position, const std::vector<double>& radius,
+                                 double skin, std::vector<PairContact<dim>>& pairs) {
+  old_pairs_.swap(pairs);
+  pairs.clear();
+  const auto n = static_cast<std::int32_t>(position.size());
+  if (n == 0) return;
+
+  Vec lo = position[0], hi = position[0];
+  double r_max = 0.0;
+  for (std::int32_t p = 0; p < n; ++p) {
+    lo = lo.cwiseMin(position[p]);
+    hi = hi.cwiseMax(position[p]);
+    r_max = std::max(r_max, radius[p]);
+  }
+  const double cell = 2.0 * r_max + skin;
+  std::array<std::int64_t, dim> cells{};
+  std::int64_t total = 1;
+  for (int d = 0; d < dim; ++d) {
+    cells[d] = std::max<std::int64_t>(1, static_cast<std::int64_t>((hi[d] - lo[d]) / cell) + 1);
+    total *= cells[d];
+  }
+  if (total > 8 * static_cast<std::int64_t>(n) + 1024) {
+    // A particle flew far away: the cells over its span would be mostly empty.
+    // The leak check normally stops such a run first.
+    throw std::runtime_error("the particles spread over " + std::to_string(total) +
+                             " neighbour cells; a particle has probably escaped the die.");
+  }
+
+  auto cell_coords = [&](const Vec& x) {
+    std::array<std::int64_t, dim> c{};
+    for (int d = 0; d < dim; ++d) {
+      c[d] = std::min<std::int64_t>(cells[d] - 1, static_cast<std::int64_t>((x[d] - lo[d]) / cell));
+    }
+    return c;
+  };
+  auto flat = [&](const std::array<std::int64_t, dim>& c) {
+    std::int64_t f = 0;
+    for (int d = dim - 1; d >= 0; --d) f = f * cells[d] + c[d];
+    return f;
+  };
+
+  // Counting sort of particles by cell (stable: deterministic).
+  cell_start_.assign(static_cast<std::size_t>(total) + 1, 0);
+  particle_cell_.resize(static_cast<std::size_t>(n));
+  for (std::int32_t p = 0; p < n; ++p) {
+    particle_cell_[p] = static_cast<std::int32_t>(flat(cell_coords(position[p])));
+    ++cell_start_[particle_cell_[p] + 1];
+  }
+  for (std::int64_t c = 0; c < total; ++c) cell_start_[c + 1] += cell_start_[c];
+  cell_particle_.resize(static_cast<std::size_t>(n));
+  {
+    std::vector<std::int32_t>& fill = candidates_;  // reused as a cursor array
+    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::int32_t p = 0; p < n; ++p) cell_particle_[fill[particle_cell_[p]]++] = p;
+  }
+
+  std::size_t old_cursor = 0;
+  for (std::int32_t i = 0; i < n; ++i) {
+    candidates_.clear();
+    const auto ci = cell_coords(position[i]);
+    // Visit the 3^dim cells around i's cell.
+    std::array<std::int64_t, dim> offset;
+    offset.fill(-1);
+    while (true) {
+      std::array<std::int64_t, dim> c;
+      bool inside = true;
+      for (int d = 0; d < dim; ++d) {
+        c[d] = ci[d] + offset[d];
+        inside = inside && c[d] >= 0 && c[d] < cells[d];
+      }
+      if (inside) {
+        const std::int64_t f = flat(c);
+        for (std::int32_t k = cell_start_[f]; k < cell_start_[f + 1]; ++k) {
+          const std::int32_t j = cell_particle_[k];
+          if (j <= i) continue;
+          const double reach = radius[i] + radius[j] + skin;
+          if ((position[j] - position[i]).squaredNorm() < reach * reach) candidates_.push_back(j);
+        }
+      }
+      int d = 0;
+      while (d < dim && ++offset[d] > 1) offset[d++] = -1;
+      if (d == dim) break;
+    }
+    std::sort(candidates_.begin(), candidates_.end());
+    for (const std::int32_t j : candidates_) {
+      PairContact<dim> entry;
+      entry.i = i;
+      entry.j = j;
+      // Both lists are ordered by (i, j): walk the old one alongside.
+      while (old_cursor < old_pairs_.size() &&
+             (old_pairs_[old_cursor].i < i || (old_pairs_[old_cursor].i == i && old_pairs_[old_cursor].j < j))) {
+        ++old_cursor;
+      }
+      if (old_cursor < old_pairs_.size() && old_pairs_[old_cursor].i == i && old_pairs_[old_cursor].j == j) {
+        entry.normal_force = old_pairs_[old_cursor].normal_force;
+        entry.shear = old_pairs_[old_cursor].shear;
+      }
+      pairs.push_back(entry);
+    }
+  }
+}
+
+template class NeighbourList<2>;
+
+}  // namespace diefill::dem

@@ -1,0 +1,37 @@
+#pragma once
+// Linked cells + Verlet skin: at a rebuild every particle is binned into cells
+// of size >= 2 r_max + skin, and each pair closer than r_i + r_j + skin becomes a
+// list entry. Entries are ordered by (i, j), so the order in which contact
+// forces are summed depends only on which pairs touch, not on when the list
+// was built. Shear histories of pairs that stay in the list carry over.
+
+#include <cstdint>
+#include <vector>
+
+#include "dem/contacts.hpp"
+#include "dem/dimension.hpp"
+
+namespace diefill::dem {
+
+template <int dim>
+class NeighbourList {
+ public:
+  using Vec = typename Dimension<dim>::Vec;
+
+  // Rebuilds `pairs` for the given particles; the histories of entries of the
+  // old `pairs` that are still in range are kept. No allocation once the
+  // buffers have grown to size.
+  void rebuild(const std::vector<Vec>& position, const std::vector<double>& radius, double skin,
+               std::vector<PairContact<dim>>& pairs);
+
+ private:
+  std::vector<std::int32_t> cell_start_;     // CSR over cells: first particle of each cell
+  std::vector<std::int32_t> cell_particle_;  // particles sorted by cell
+  std::vector<std::int32_t> particle_cell_;
+  std::vector<std::int32_t> candidates_;
+  std::vector<PairContact<dim>> old_pairs_;
+};
+
+extern template class NeighbourList<2>;
+
+}  // namespace diefill::dem

@@ -1,0 +1,50 @@
+#pragma once
+// Particle state as a structure of arrays (one array per field, all the same
+// length, index = memory order). Velocities and spins are the half-step values
+// v(t - dt/2) of the centred-difference scheme.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "dem/dimension.hpp"
+
+namespace diefill::dem {
+
+template <int dim>
+struct Particles {
+  using Vec = typename Dimension<dim>::Vec;
+  using Spin = typename Dimension<dim>::Spin;
+
+  std::vector<Vec> position;
+  std::vector<Vec> velocity;
+  std::vector<Spin> spin;  // angular velocity
+  std::vector<double> radius;
+  std::vector<double> mass;
+  std::vector<double> inertia;
+  std::vector<std::int64_t> id;
+  // Accumulators, filled by the contact pass and emptied by the integrator.
+  std::vector<Vec> force;
+  std::vector<Spin> torque;
+
+  std::size_t size() const { return position.size(); }
+
+  // Appends a particle of the given density; mass and inertia follow from dim.
+  void add(std::int64_t particle_id, const Vec& x, double r, double density, const Vec& v = Vec::Zero(),
+           Spin omega = Dimension<dim>::zero_spin()) {
+    const double m = Dimension<dim>::mass(density, r);
+    id.push_back(particle_id);
+    position.push_back(x);
+    velocity.push_back(v);
+    spin.push_back(omega);
+    radius.push_back(r);
+    mass.push_back(m);
+    inertia.push_back(Dimension<dim>::inertia(m, r));
+    force.push_back(Vec::Zero());
+    torque.push_back(Dimension<dim>::zero_spin());
+  }
+
+  bool operator==(const Particles&) const = default;
+};
+
+}  // namespace diefill::dem

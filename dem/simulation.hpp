@@ -1,0 +1,137 @@
+#pragma once
+// The DEM solver: particles, walls and contact laws advanced by centred
+// differences (velocities at half steps), with a fixed-then-adaptive time
+// step, Verlet-list neighbour search, leak detection and bit-exact checkpoints.
+//
+// One cycle (step()):
+//   1. rebuild the neighbour lists if due (a particle or wall moved more than
+//      half the skin since the last build, or a snapshot was taken);
+//   2. contact forces from the laws, shear histories updated;
+//   3. gravity, local damping, v(t+dt/2) = v(t-dt/2) + a(t) dt, x(t+dt) = x(t) + v(t+dt/2) dt;
+//      the critical step of the current contacts is measured on the way;
+//   4. walls move; time and cycle advance; the next step is chosen;
+//   5. leak check; end criteria.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "dem/contacts.hpp"
+#include "dem/neighbour_list.hpp"
+#include "dem/particles.hpp"
+#include "dem/settings.hpp"
+#include "dem/state.hpp"
+#include "dem/walls.hpp"
+#include "geometry/outline.hpp"
+#include "geometry/study.hpp"
+
+namespace diefill::dem {
+
+// The equilibrium measures of the last check (every equilibrium_check_interval cycles).
+struct Balance {
+  double force_ratio = 0.0;    // mean |F_unbalanced| / mean |contact force|
+  double kinetic_ratio = 0.0;  // mean kinetic energy / mean (m |g| r)
+  long cycle = -1;             // when measured; -1: not yet
+};
+
+template <int dim>
+class Simulation {
+ public:
+  using Vec = typename Dimension<dim>::Vec;
+  using Spin = typename Dimension<dim>::Spin;
+
+  // Equilibrium is checked every this many cycles (it costs a pass over all
+  // particles and contacts).
+  static constexpr long equilibrium_check_interval = 10;
+
+  // The study's die, powder fill and DEM settings.
+  explicit Simulation(const Study& study)
+    requires(dim == 2);
+  // Explicit parts, for tests and tools. With an outline, particles that leave
+  // it stop the run; without one, nothing is checked.
+  Simulation(std::vector<Wall<dim>> walls, Particles<dim> particles, SimulationSettings<dim> settings,
+             std::optional<geometry::Outline> outline = std::nullopt);
+
+  // One cycle. Throws std::runtime_error on a leak, a non-finite state, or a
+  // fixed step above the critical step.
+  void step();
+  // Steps until an end criterion is met, or `max_cycles` more cycles when > 0.
+  EndReason run(long max_cycles = 0);
+
+  double time() const { return time_; }
+  long cycle() const { return cycle_; }
+  double dt() const { return dt_; }  // the step the next cycle takes
+  EndReason end_reason() const { return end_reason_; }
+  const Balance& balance() const { return balance_; }
+  // Translational plus rotational, from the half-step velocities.
+  double kinetic_energy() const;
+  const Particles<dim>& particles() const { return particles_; }
+  const std::vector<Wall<dim>>& walls() const { return walls_; }
+  const SimulationSettings<dim>& settings() const { return settings_; }
+  // Touching contacts (geometry from the current positions, forces from the
+  // last force pass).
+  std::vector<ContactRecord<dim>> contacts() const;
+  std::size_t contact_count() const;
+  // The critical step (no safety factor) of the current contacts: the
+  // smallest over particles of sqrt(m / sum k) and sqrt(I / sum k_s R^2); a
+  // particle without contacts counts with one contact of the stiffest law.
+  double critical_time_step() const;
+  void set_wall_velocity(std::size_t wall, const Vec& velocity);
+
+  // The state to resume from. Taking a snapshot makes this simulation rebuild
+  // its neighbour lists at the next cycle, exactly as restore() does, so a run
+  // that goes on and a run restored from the snapshot stay bit-identical.
+  SimulationState<dim> snapshot() const;
+  // Replaces the whole state (particles, histories, walls, time, step) with
+  // one from snapshot() of a simulation built the same way.
+  void restore(const SimulationState<dim>& state);
+
+ private:
+  void validate() const;
+  void derive_particle_constants();
+  void rebuild_neighbours();
+  void compute_contact_forces();
+  struct StepMeasures;
+  StepMeasures integrate(bool measure);
+  void check_leaks(bool full) const;
+  [[noreturn]] void report_escape(std::size_t p) const;
+  void measure_balance(double unbalanced_sum);
+  void update_end_reason();
+
+  std::vector<Wall<dim>> walls_;
+  Particles<dim> particles_;
+  SimulationSettings<dim> settings_;
+  std::optional<geometry::Outline> outline_;
+
+  // Per-particle constants derived from the particles.
+  std::vector<double> inverse_mass_, inverse_inertia_;
+  std::vector<double> free_step_ratio_;  // min(m / k, I / (k_s R^2)) with one stiffest contact
+  double mean_mgr_ = 0.0;
+
+  // Neighbour lists and contact histories.
+  NeighbourList<dim> neighbour_list_;
+  std::vector<PairContact<dim>> pairs_;
+  std::vector<WallContact<dim>> wall_contacts_;
+  std::vector<WallContact<dim>> old_wall_contacts_;
+  struct EdgeCandidate {
+    std::int32_t particle, edge;
+  };
+  std::vector<EdgeCandidate> leak_candidates_;  // centres within a skin of an outline edge
+  std::vector<Vec> position_at_build_;
+  std::vector<Vec> wall_offset_since_build_;
+  mutable bool rebuild_due_ = true;
+
+  // Per-particle stiffness sums of the current contacts: (sum max(kn, ks), sum ks).
+  std::vector<Eigen::Array2d> stiffness_;
+
+  double time_ = 0.0;
+  long cycle_ = 0;
+  double dt_ = 0.0;
+  bool moved_far_ = false;
+  EndReason end_reason_ = EndReason::running;
+  Balance balance_;
+};
+
+extern template class Simulation<2>;
+
+}  // namespace diefill::dem

@@ -1,0 +1,65 @@
+#pragma once
+// Plain records the solver hands out: contacts for output, the end reason,
+// and the checkpoint state from which a run resumes bit for bit.
+
+#include <cstdint>
+#include <vector>
+
+#include "dem/particles.hpp"
+#include "dem/walls.hpp"
+
+namespace diefill::dem {
+
+enum class EndReason {
+  running,      // no end criterion met yet
+  cycles,       // end.cycles reached
+  time,         // end.time reached
+  equilibrium,  // force and kinetic-energy ratios below their thresholds
+};
+
+const char* to_string(EndReason reason);
+
+// One touching contact, for output (force chains, HDF5 frames).
+template <int dim>
+struct ContactRecord {
+  using Vec = typename Dimension<dim>::Vec;
+  bool wall = false;
+  std::int64_t id_i = 0;          // particle id
+  std::int64_t id_j_or_wall = 0;  // the other particle's id, or the wall's outline edge index
+  Vec contact_point = Vec::Zero();
+  Vec normal = Vec::Zero();  // unit, from particle i toward the other body
+  double normal_force = 0.0;  // >= 0, compressive
+  Vec shear_force = Vec::Zero();  // on particle i
+};
+
+// Everything a run needs to go on exactly where it stopped.
+template <int dim>
+struct SimulationState {
+  using Vec = typename Dimension<dim>::Vec;
+  struct PairHistory {
+    std::int64_t id_i = 0, id_j = 0;
+    double normal_force = 0.0;
+    Vec shear = Vec::Zero();
+    bool operator==(const PairHistory&) const = default;
+  };
+  struct WallHistory {
+    std::int64_t id = 0;
+    int wall = 0;  // the wall's outline edge index
+    double normal_force = 0.0;
+    Vec shear = Vec::Zero();
+    bool operator==(const WallHistory&) const = default;
+  };
+
+  Particles<dim> particles;  // in memory order
+  std::vector<PairHistory> pair_histories;  // touching contacts only
+  std::vector<WallHistory> wall_histories;
+  std::vector<Wall<dim>> walls;  // current positions and velocities
+  double time = 0.0;
+  long cycle = 0;
+  double dt = 0.0;  // the step the next cycle takes
+  EndReason end_reason = EndReason::running;
+
+  bool operator==(const SimulationState&) const = default;
+};
+
+}  // namespace diefill::dem

@@ -1,0 +1,120 @@
+// Shows that a whole DEM run of the CI study keeps every particle inside the
+// die and none lost in every frame, writes complete frames and a summary, and
+// that a run interrupted by SIGINT resumes to the uninterrupted final state
+// bit for bit.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "dem/io/checkpoint.hpp"
+#include "dem/io/frame.hpp"
+#include "dem/io/run.hpp"
+#include "geometry/study_file.hpp"
+#include "io/hdf5.hpp"
+
+namespace diefill::dem {
+namespace {
+
+namespace fs = std::filesystem;
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("diefill_run_" + std::to_string(::getpid())) / name;
+  fs::remove_all(dir);
+  return dir;
+}
+
+Study ci_study(const std::vector<Override>& overrides = {}) {
+  return load_study(std::string(DIEFILL_SOURCE_DIR) + "/studies/ci-small.toml", overrides);
+}
+
+TEST(RunStudy, EveryFrameKeepsAllParticlesInsideTheDie) {
+  const Study study = ci_study({Override::parse("dem.end.time=0.6"), Override::parse("dem.output.vtk=true")});
+  const fs::path dir = fresh_dir("frames");
+  const RunSummary summary = run_study(study, {dir, false, true});
+  const int n = study.powder.particle_count();
+  EXPECT_EQ(summary.particles, static_cast<size_t>(n));
+  ASSERT_GE(summary.frames, 2);
+  std::vector<int64_t> first_ids;
+  for (int k = 0; k < summary.frames; ++k) {
+    const io::Hdf5File f = io::Hdf5File::open_read(frame_path(dir, k));
+    const auto ids = f.read_integers("particles/id");
+    const auto position = f.read_doubles("particles/position");
+    ASSERT_EQ(ids.size(), static_cast<size_t>(n)) << "frame " << k << " lost particles";
+    if (k == 0) first_ids = ids;
+    EXPECT_EQ(ids, first_ids) << "frame " << k << " has other particles than frame 0";
+    for (size_t i = 0; i < ids.size(); ++i) {
+      const Vec2 x(position[2 * i], position[2 * i + 1]);
+      ASSERT_TRUE(x.allFinite());
+      ASSERT_TRUE(study.die.outline.contains(x)) << "particle " << ids[i] << " outside the die in frame " << k;
+    }
+    EXPECT_EQ(f.string_attribute("/", "study_text"), study.text);  // provenance
+  }
+  EXPECT_TRUE(fs::exists(dir / "summary.json"));
+  EXPECT_TRUE(fs::exists(dir / "vtk" / "particles.pvd"));
+  EXPECT_TRUE(fs::exists(dir / "checkpoint.h5"));
+}
+
+std::vector<double> final_positions(const fs::path& dir, int frames) {
+  return io::Hdf5File::open_read(frame_path(dir, frames - 1)).read_doubles("particles/position");
+}
+
+TEST(RunStudy, InterruptedRunResumesBitForBit) {
+  const Study study = ci_study({Override::parse("dem.end.time=0.5"), Override::parse("dem.output.vtk=false"),
+                                Override::parse("dem.output.checkpoint_interval=0.05")});
+  const fs::path whole = fresh_dir("whole"), parts = fresh_dir("parts");
+  const RunSummary uninterrupted = run_study(study, {whole, false, true});
+
+  // SIGINT a little into the run: it writes a checkpoint and returns.
+  std::thread interrupter([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(80));
+    std::raise(SIGINT);
+  });
+  const RunSummary first = run_study(study, {parts, false, true});
+  interrupter.join();
+  if (!first.interrupted) GTEST_SKIP() << "the run finished before the interrupt arrived";
+  EXPECT_LT(first.cycles, uninterrupted.cycles);
+  const RunSummary resumed = run_study(study, {parts, true, true});
+  EXPECT_FALSE(resumed.interrupted);
+  EXPECT_EQ(resumed.cycles, uninterrupted.cycles);
+  EXPECT_EQ(resumed.frames, uninterrupted.frames);
+  EXPECT_EQ(resumed.time, uninterrupted.time);  // bit for bit, not within a tolerance
+  EXPECT_EQ(final_positions(parts, resumed.frames), final_positions(whole, uninterrupted.frames));
+  for (int k = 0; k < uninterrupted.frames; ++k) {
+    const auto a = io::Hdf5File::open_read(frame_path(whole, k)).read_doubles("particles/velocity");
+    const auto b = io::Hdf5File::open_read(frame_path(parts, k)).read_doubles("particles/velocity");
+    EXPECT_EQ(a, b) << "frame " << k << " differs";
+  }
+}
+
+TEST(RunStudy, ResumeRefusesAnotherStudyAndMissingCheckpoints) {
+  const fs::path dir = fresh_dir("refuse");
+  EXPECT_THROW(run_study(ci_study(), {dir, true, true}), std::runtime_error);  // nothing to resume
+  run_study(ci_study({Override::parse("dem.end.cycles=200")}), {dir, false, true});
+  try {
+    run_study(ci_study({Override::parse("dem.end.cycles=300")}), {dir, true, true});
+    FAIL() << "resumed a checkpoint of another study";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("another version"), std::string::npos) << e.what();
+  }
+}
+
+TEST(RunStudy, UnwritableOutputFolderIsReported) {
+  // Tests run as root, who writes anywhere; a folder under a regular file cannot be made by anyone.
+  const fs::path file = fresh_dir("blocker");
+  fs::create_directories(file.parent_path());
+  { std::ofstream(file) << "a file, not a folder"; }
+  try {
+    run_study(ci_study(), {file / "dem", false, true});
+    FAIL() << "no error for an output folder under a file";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find((file / "dem").string()), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace diefill::dem
