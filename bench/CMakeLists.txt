@@ -1,1 +1,6 @@
-
+# Whole-run benchmarks against the peer codes (LAMMPS, LIGGGHTS) on the peers'
+# own initial states; bench/run_peers.sh runs all three and tabulates them.
+add_executable(bench_peer_case peer_case.cpp)
+target_link_libraries(bench_peer_case PRIVATE diefill::dem fmt::fmt diefill_warnings)
+# As the solver library: sqrt without the errno branch.
+target_compile_options(bench_peer_case PRIVATE -fno-math-errno)

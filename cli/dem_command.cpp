@@ -33,6 +33,10 @@ Command add_dem_command(CLI::App& app) {
   sub->add_flag("--quiet", options->quiet, "No progress line");
   return {sub, [options] {
             const Study study = options->study.load();
+            if (options->threads > 1) {
+              fmt::print(stderr, "diefill: note: the 2D solver runs on one thread for now; --threads {} is ignored.\n",
+                         options->threads);
+            }
             dem::RunOptions run;
             run.out_dir = options->out.empty() ? std::filesystem::path("out") / study.name / "dem" : std::filesystem::path(options->out);
             run.resume = options->resume;

@@ -23,9 +23,9 @@ struct LinearNormalSpring {
 
 // Viscous normal dashpot c = 2 zeta sqrt(k_n m_eff); zeta = 0 switches it off.
 // With the total normal force clamped at zero (no attraction) the contact ends
-// when the force reaches zero, slightly before the overlap does, so the
-// rebound/impact speed ratio comes out a little higher than the e that zeta
-// was computed from (e = 0.5 gives about 0.55): the "zero force" convention.
+// when the force reaches zero, slightly before the overlap does: the "zero
+// force" convention. damping_ratio_from_restitution (contact_models.hpp)
+// solves for zeta in that convention, so one impact rebounds at exactly e.
 struct NormalDashpot {
   double damping_ratio = 0.0;  // zeta
 };

@@ -447,7 +447,7 @@ void Simulation<dim>::report_escape(std::size_t p) const {
                                   geometry::to_string(nearest->kind), nearest->index);
     }
   }
-  throw std::runtime_error(fmt::format("particle {} left the die at ({}, {}){} at cycle {}.", id, x[0], x[1],
+  throw std::runtime_error(fmt::format("particle {} left the die at ({:.6g}, {:.6g}){} at cycle {}.", id, x[0], x[1],
                                        through, cycle));
 }
 

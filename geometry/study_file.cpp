@@ -324,8 +324,9 @@ Damping read_damping(Section s) {
   d.model = s.choice("model", "local", {"local", "viscous"}) == "local" ? DampingModel::local : DampingModel::viscous;
   d.coefficient = s.number("coefficient", 0.7, [](double v) { return v >= 0.0 && v < 1.0; },
                            "a local damping coefficient in [0, 1) (PFC's default is 0.7)");
-  d.restitution = s.number("restitution", 0.5, [](double v) { return v > 0.0 && v <= 1.0; },
-                           "a coefficient of restitution in (0, 1]");
+  // Below e^-2 a dashpot that never pulls would have to be overdamped.
+  d.restitution = s.number("restitution", 0.5, [](double v) { return v >= 0.14 && v <= 1.0; },
+                           "a coefficient of restitution in [0.14, 1] (lower needs an overdamped dashpot)");
   s.finish();
   return d;
 }

@@ -6,7 +6,7 @@
 // Frames are separate files, frames/frame_NNNNNN.h5, each written whole under a
 // temporary name and renamed: a killed run leaves only complete frames, and a
 // resumed run rewrites frames after its checkpoint under the same names, so no
-// frame is missing or duplicated. docs/dem-output.md describes the layout.
+// frame is missing or duplicated. docs/dem.md describes the layout.
 
 #include <filesystem>
 #include <string>

@@ -15,4 +15,4 @@ add_executable(dem_tests
 target_link_libraries(dem_tests PRIVATE diefill::dem fmt::fmt GTest::gtest_main diefill_warnings)
 target_compile_definitions(dem_tests PRIVATE
   DIEFILL_STUDIES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../studies")
-gtest_discover_tests(dem_tests TEST_PREFIX "dem." DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(dem_tests TEST_PREFIX "dem." DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "physics")

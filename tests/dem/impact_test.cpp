@@ -37,24 +37,35 @@ Impact drop_on_floor(SimulationSettings<2> settings, double dt) {
   return {sim.particles().velocity[0].y() / v0, static_cast<double>(steps_in_contact) * dt};
 }
 
-TEST(Impact, ViscousDashpotGivesTheZeroForceRestitution) {
-  const double e = 0.5, dt = 1e-6;
-  const double zeta = damping_ratio_from_restitution(e);
-  auto settings = test::plain_settings(1e8, 0.3, dt);
-  settings.wall_law.dashpot.damping_ratio = zeta;
-  const Impact impact = drop_on_floor(settings, dt);
+TEST(Impact, ViscousDashpotReboundsAtTheSetRestitution) {
+  for (const double e : {0.3, 0.5, 0.9}) {
+    const double dt = 1e-6;
+    const double zeta = damping_ratio_from_restitution(e);
+    auto settings = test::plain_settings(1e8, 0.3, dt);
+    settings.wall_law.dashpot.damping_ratio = zeta;
+    const Impact impact = drop_on_floor(settings, dt);
+    // About 270 steps per contact; the step discretisation is O(dt / t_c) ~ 0.4 %.
+    EXPECT_NEAR(impact.rebound_ratio, e, 0.01 * e) << "zeta " << zeta;
+  }
+}
 
-  // Closed form with the contact ending at zero force (no attraction):
-  // u = A exp(-a t) sin(w t), F = k u + c u' = 0 at tan(w t) = -2 a w / (w0^2 - 2 a^2).
+TEST(Impact, ZeroForceRestitutionMatchesItsClosedForm) {
+  // Independent of the solver: the zero-force closed form, written out here in
+  // dimensional form, at the zeta the bisection chose, gives back e.
   const double m = Dimension<2>::mass(7800.0, 0.005), k = 1e8;
-  const double w0 = std::sqrt(k / m), a = zeta * w0, w = w0 * std::sqrt(1.0 - zeta * zeta);
-  const double t_end = (pi + std::atan(-2.0 * a * w / (w0 * w0 - 2.0 * a * a))) / w;
-  const double expected = std::exp(-a * t_end) * std::abs(w * std::cos(w * t_end) - a * std::sin(w * t_end)) / w;
-  // About 270 steps per contact; the step discretisation is O(dt / t_c) ~ 0.4 %.
-  EXPECT_NEAR(impact.rebound_ratio, expected, 0.01 * expected);
-  // That convention gives a higher ratio than the e zeta came from (0.55 for 0.5).
-  EXPECT_GT(impact.rebound_ratio, e);
-  EXPECT_NEAR(expected, 0.5503, 1e-3);  // the value quoted in contact_law.hpp
+  for (const double e : {0.2, 0.5, 0.8}) {
+    const double zeta = damping_ratio_from_restitution(e);
+    const double w0 = std::sqrt(k / m), a = zeta * w0, w = w0 * std::sqrt(1.0 - zeta * zeta);
+    const double t_end = (pi - std::atan2(2.0 * a * w, w0 * w0 - 2.0 * a * a)) / w;
+    // At t_end the force k u + c u' is zero.
+    const double u = std::exp(-a * t_end) * std::sin(w * t_end);
+    const double du = std::exp(-a * t_end) * (w * std::cos(w * t_end) - a * std::sin(w * t_end));
+    EXPECT_NEAR(k * u + 2.0 * zeta * std::sqrt(k * m) * du, 0.0, 1e-9 * k * std::abs(u) + 1e-9);
+    EXPECT_NEAR(std::abs(du) / w, e, 1e-9);
+  }
+  // The textbook zero-overlap formula's zeta would rebound higher: e = 0.5 -> 0.55.
+  const double textbook = -std::log(0.5) / std::sqrt(pi * pi + std::log(0.5) * std::log(0.5));
+  EXPECT_NEAR(restitution_of_damping_ratio(textbook), 0.5503, 1e-3);
 }
 
 TEST(Impact, UndampedContactLastsHalfAPeriod) {

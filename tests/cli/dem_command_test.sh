@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Shows that `diefill dem` runs the CI study to the end with its output in place,
+# and that each kind of bad input or fault stops it with one clear message, a
+# non-zero exit and no half-written file: a fixed step above critical, a fill
+# region that cannot hold the count, a leak through an open edge, an unwritable
+# output folder, and --resume with nothing to resume.
+set -u
+diefill=$1
+source_dir=$2
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+study="$source_dir/studies/ci-small.toml"
+
+expect_error() {
+  local name=$1 pattern=$2; shift 3
+  if "$diefill" "$@" >"$work/out" 2>"$work/err"; then
+    fail "$name: exited 0"
+  elif ! grep -qE -- "$pattern" "$work/err"; then
+    fail "$name: stderr lacks /$pattern/: $(tail -c 600 "$work/err")"
+  fi
+  if find "$work" -name '*.tmp.*' | grep -q .; then fail "$name: left a temporary file"; fi
+}
+
+"$diefill" dem "$study" --quiet --out "$work/ok" >"$work/out" 2>&1 || fail "ci-small run failed: $(cat "$work/out")"
+grep -q "ended by" "$work/out" || fail "no summary line: $(cat "$work/out")"
+for f in summary.json checkpoint.h5 frames/frame_000000.h5 vtk/particles.pvd vtk/particles_000000.vtp vtk/contacts_000000.vtp; do
+  [ -f "$work/ok/$f" ] || fail "missing output $f"
+done
+
+expect_error step-above-critical "fixed.*critical|critical.*lower dem.time_step.fixed" -- \
+  dem "$study" --quiet --out "$work/dt" --set dem.time_step.fixed=1e-3 --set dem.time_step.fixed_cycles=100000
+expect_error fill-too-small "holds [0-9]+ particles" -- \
+  dem "$study" --quiet --out "$work/fill" --set powder.fill.count=330
+expect_error leak "left the die .* open edge 10" -- \
+  dem "$study" --quiet --out "$work/leak" --set 'die.open_edges=[9, 10]'
+touch "$work/a-file"
+expect_error unwritable "$work/a-file/dem" -- dem "$study" --quiet --out "$work/a-file/dem"
+expect_error resume-nothing "no checkpoint to resume from" -- dem "$study" --quiet --out "$work/empty" --resume
+
+if [ $failures -gt 0 ]; then echo "$failures check(s) failed"; exit 1; fi
+echo "all dem-command tests passed"
