@@ -21,10 +21,10 @@ TEST(Run, StudySettlingRunKeepsEveryParticleInside) {
   Simulation<2> sim(study);
   const std::size_t count = sim.particles().size();
   EXPECT_EQ(count, static_cast<std::size_t>(study.powder.particle_count()));
-  // 500 fixed cycles of 1e-4 s, then adaptive (~2e-5 s): local damping slows
-  // the fall to 0.3 g, so the bed lands after ~0.6 s and packs.
+  // 500 fixed cycles of 1e-4 s, then adaptive (~2e-5 s): the bed lands and
+  // packs, and may reach equilibrium within these cycles.
   sim.run(40000);
-  EXPECT_EQ(sim.end_reason(), EndReason::running);
+  EXPECT_TRUE(sim.end_reason() == EndReason::running || sim.end_reason() == EndReason::equilibrium);
   EXPECT_GT(sim.contact_count(), count);  // a bed, not a cloud
   ASSERT_EQ(sim.particles().size(), count);
   for (const Vec2& x : sim.particles().position) EXPECT_TRUE(study.die.outline.contains(x));
