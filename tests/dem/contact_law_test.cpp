@@ -66,11 +66,11 @@ TEST(ContactModels, TableMapsEveryDampingKeyword) {
   EXPECT_EQ(damping_model(DampingModel::viscous).keyword, "viscous");
   EXPECT_EQ(damping_model(DampingModel::viscous).local_damping(viscous), 0.0);
   // The chosen zeta gives back e = 0.5 in the zero-force convention; it lies
-  // below the textbook zero-overlap zeta 0.2154 (the peers' README), which
-  // would rebound at 0.55.
+  // above the textbook zero-overlap zeta 0.2154 (the peers' README), which
+  // damps too little and rebounds at 0.55.
   const double zeta = damping_model(DampingModel::viscous).contact_damping_ratio(viscous);
   EXPECT_NEAR(restitution_of_damping_ratio(zeta), 0.5, 1e-9);
-  EXPECT_LT(zeta, 0.2154);
+  EXPECT_GT(zeta, 0.2154);
 }
 
 }  // namespace
