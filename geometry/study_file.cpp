@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cstring>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -572,6 +574,45 @@ Study load_study(const std::filesystem::path& file, const std::vector<Override>&
 
 namespace {
 
+// toml++ as built by Debian prints doubles with 17 significant digits (0.29999999999999999);
+// reprint every float outside strings and comments in its shortest exact form (0.3).
+std::string shortest_floats(const std::string& text) {
+  std::string out;
+  char quote = 0;
+  bool comment = false;
+  for (size_t i = 0; i < text.size();) {
+    const char c = text[i];
+    if (c == '\n') comment = false;
+    if (quote || comment) {
+      if (c == quote && text[i - 1] != '\\') quote = 0;
+      out += c;
+      ++i;
+      continue;
+    }
+    if (c == '"' || c == '\'') quote = c;
+    if (c == '#') comment = true;
+    const bool starts_number = (std::isdigit(static_cast<unsigned char>(c)) || c == '-') &&
+                               (i == 0 || std::strchr(" =[,", text[i - 1]) != nullptr);
+    if (!starts_number) {
+      out += c;
+      ++i;
+      continue;
+    }
+    size_t end = i + 1;
+    while (end < text.size() && std::strchr("0123456789.eE+-", text[end])) ++end;
+    const std::string token = text.substr(i, end - i);
+    if (token.find_first_of(".eE") != std::string::npos) {
+      std::string shortest = fmt::format("{}", std::stod(token));
+      if (shortest.find_first_of(".e") == std::string::npos) shortest += ".0";
+      out += shortest;
+    } else {
+      out += token;
+    }
+    i = end;
+  }
+  return out;
+}
+
 toml::array point_array(const Vec2& p) { return toml::array{p.x(), p.y()}; }
 
 toml::table box_table(const Box& b) {
@@ -631,7 +672,7 @@ std::string to_toml(const Study& s) {
   std::ostringstream out;
   out << "# Resolved study " << s.name << " (every key, defaults filled in), from " << s.source.string() << "\n";
   out << root << "\n";
-  return out.str();
+  return shortest_floats(out.str());
 }
 
 }  // namespace diefill
