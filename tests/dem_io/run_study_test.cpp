@@ -17,10 +17,22 @@
 #include "geometry/study_file.hpp"
 #include "io/hdf5.hpp"
 
+#include <vtkNew.h>
+#include <vtkPointData.h>
+#include <vtkCellData.h>
+#include <vtkPolyData.h>
+#include <vtkXMLPolyDataReader.h>
+
 namespace diefill::dem {
 namespace {
 
 namespace fs = std::filesystem;
+
+std::string fmt_frame(const std::string& stem, int index) {
+  char name[64];
+  std::snprintf(name, sizeof name, "%s_%06d.vtp", stem.c_str(), index);
+  return name;
+}
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("diefill_run_" + std::to_string(::getpid())) / name;
@@ -33,7 +45,7 @@ Study ci_study(const std::vector<Override>& overrides = {}) {
 }
 
 TEST(RunStudy, EveryFrameKeepsAllParticlesInsideTheDie) {
-  const Study study = ci_study({Override::parse("dem.end.time=0.6"), Override::parse("dem.output.vtk=true")});
+  const Study study = ci_study({Override::parse("dem.end.time=1.0"), Override::parse("dem.output.vtk=true")});
   const fs::path dir = fresh_dir("frames");
   const RunSummary summary = run_study(study, {dir, false, true});
   const int n = study.powder.particle_count();
@@ -56,6 +68,20 @@ TEST(RunStudy, EveryFrameKeepsAllParticlesInsideTheDie) {
   }
   EXPECT_TRUE(fs::exists(dir / "summary.json"));
   EXPECT_TRUE(fs::exists(dir / "vtk" / "particles.pvd"));
+  // ParaView's reader (VTK) opens the last frame and finds every particle and its fields.
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName((dir / "vtk" / fmt_frame("particles", summary.frames - 1)).c_str());
+  reader->Update();
+  ASSERT_NE(reader->GetOutput(), nullptr);
+  EXPECT_EQ(reader->GetOutput()->GetNumberOfPoints(), n);
+  for (const char* field : {"radius", "velocity", "speed", "contact_force", "id"}) {
+    EXPECT_NE(reader->GetOutput()->GetPointData()->GetArray(field), nullptr) << field;
+  }
+  vtkNew<vtkXMLPolyDataReader> chains;
+  chains->SetFileName((dir / "vtk" / fmt_frame("contacts", summary.frames - 1)).c_str());
+  chains->Update();
+  EXPECT_GT(chains->GetOutput()->GetNumberOfLines(), n / 2);  // a settled bed is full of contacts
+  EXPECT_NE(chains->GetOutput()->GetCellData()->GetArray("normal_force"), nullptr);
   EXPECT_TRUE(fs::exists(dir / "checkpoint.h5"));
 }
 
