@@ -53,11 +53,11 @@ constexpr double rho = 7800.0;  // PFC2D disc of unit thickness: m = rho pi R^2 
 // The peers' per-case parameters (lammps/in.<case>, liggghts/in.<case>).
 struct PeerCase {
   std::string_view name;
-  double width;      // walls at x = 0 and x = width, floor y = 0, open top
-  double dt;         // s, fixed
-  double skin;       // m, "neighbor <skin> bin"
-  long steps;        // "variable nsteps index ..."
-  bool packing;      // analyze.py applies (Model 1)
+  double width;  // walls at x = 0 and x = width, floor y = 0, open top
+  double dt;     // s, fixed
+  double skin;   // m, "neighbor <skin> bin"
+  long steps;    // "variable nsteps index ..."
+  bool packing;  // analyze.py applies (Model 1)
 };
 
 constexpr PeerCase peer_cases[] = {
@@ -120,8 +120,8 @@ DataFile read_data(const std::string& file) {
       int type = 0;
       double diameter = 0.0, density = 0.0, x = 0.0, y = 0.0, z = 0.0;
       if (!(s >> id >> type >> diameter >> density >> x >> y >> z)) {
-        throw std::runtime_error(fmt::format("{}: bad Atoms line '{}' (want id type diameter density x y z)", file,
-                                             line));
+        throw std::runtime_error(
+            fmt::format("{}: bad Atoms line '{}' (want id type diameter density x y z)", file, line));
       }
       // The density column is the peers' sphere-formula equivalent of the
       // disc mass (7800*3/(4R)); the mass is set from rho below instead.
@@ -322,11 +322,12 @@ int main(int argc, char** argv) {
   settings.end.equilibrium = false;
 
   const std::size_t n = particles.size();
-  fmt::print("DieFill peer case {}: {} discs from {}{}, box x 0..{} m, floor y = 0, open top\n", pc->name, n,
-             data_file, sort ? " (spatially sorted)" : "", W);
-  fmt::print("kn = ks = 1e8 N/m, mu 0.1 / wall 0.3, viscous normal damping zeta {:.4f} (e = 0.5: {:.4f}), no local damping, "
-             "dt {:g} s fixed, skin {:g} m, {} steps\n",
-             zeta, dem::damping_ratio_from_restitution(0.5), pc->dt, pc->skin, steps);
+  fmt::print("DieFill peer case {}: {} discs from {}{}, box x 0..{} m, floor y = 0, open top\n", pc->name, n, data_file,
+             sort ? " (spatially sorted)" : "", W);
+  fmt::print(
+      "kn = ks = 1e8 N/m, mu 0.1 / wall 0.3, viscous normal damping zeta {:.4f} (e = 0.5: {:.4f}), no local damping, "
+      "dt {:g} s fixed, skin {:g} m, {} steps\n",
+      zeta, dem::damping_ratio_from_restitution(0.5), pc->dt, pc->skin, steps);
 
   double seconds = 0.0;
   std::optional<dem::Simulation<2>> simulation;

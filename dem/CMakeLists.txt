@@ -6,6 +6,8 @@ add_library(diefill_dem
   settings.cpp
   generation.cpp
   simulation.cpp
+  measure.cpp
+  coarse_grain.cpp
 )
 add_library(diefill::dem ALIAS diefill_dem)
 target_include_directories(diefill_dem PUBLIC ${PROJECT_SOURCE_DIR})

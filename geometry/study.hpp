@@ -109,6 +109,11 @@ struct CfdSettings {
   double viscosity = 1.0;       // interfoam: dynamic viscosity of the powder phase, Pa s
   double alpha_max = 0.62;      // kinetic: maximum (random close) packing fraction
   double bulk_packing = 0.83;   // interfoam: powder density = bulk_packing * solid density
+  double time_step = 0.0;       // s; 0: adaptive, limited by max_courant; > 0: fixed
+  std::string rheology = "newtonian";  // interfoam: newtonian or herschel_bulkley
+  double yield_stress = 0.0;    // interfoam, herschel_bulkley: yield stress, Pa
+  double flow_index = 1.0;      // interfoam, herschel_bulkley: power-law index n
+  double mixing_end_time = 40.0;  // mixing: simulated time, s (the thesis ran 40 s)
   bool operator==(const CfdSettings&) const = default;
 };
 

@@ -450,6 +450,13 @@ CfdSettings read_cfd(Section s) {
                          "a packing fraction in (0, 1)");
   c.bulk_packing = s.number("bulk_packing", 0.83, [](double v) { return v > 0.0 && v < 1.0; },
                             "a packing fraction in (0, 1)");
+  c.time_step = s.number("time_step", 0.0, [&](double v) { return v >= 0.0 && v <= c.end_time; },
+                         "a time step in seconds, 0 (adaptive, limited by max_courant) or fixed in (0, end_time]");
+  c.rheology = s.choice("rheology", "newtonian", {"newtonian", "herschel_bulkley"});
+  c.yield_stress = s.number("yield_stress", 0.0, non_negative, "a yield stress >= 0 in Pa");
+  c.flow_index = s.number("flow_index", 1.0, [](double v) { return v > 0.0 && v <= 2.0; },
+                          "a power-law index in (0, 2]");
+  c.mixing_end_time = s.number("mixing_end_time", 40.0, positive, "a simulated time > 0 in seconds");
   s.finish();
   return c;
 }
@@ -666,7 +673,9 @@ std::string to_toml(const Study& s) {
   root.insert("cfd", toml::table{{"models", models}, {"cell_size", s.cfd.cell_size}, {"end_time", s.cfd.end_time},
                                  {"write_interval", s.cfd.write_interval}, {"max_courant", s.cfd.max_courant},
                                  {"viscosity", s.cfd.viscosity}, {"alpha_max", s.cfd.alpha_max},
-                                 {"bulk_packing", s.cfd.bulk_packing}});
+                                 {"bulk_packing", s.cfd.bulk_packing}, {"time_step", s.cfd.time_step},
+                                 {"rheology", s.cfd.rheology}, {"yield_stress", s.cfd.yield_stress},
+                                 {"flow_index", s.cfd.flow_index}, {"mixing_end_time", s.cfd.mixing_end_time}});
   root.insert("compare", toml::table{{"spacing", s.compare.spacing}});
 
   std::ostringstream out;

@@ -1,0 +1,85 @@
+#include "dem/measure.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <unordered_map>
+
+#include "dem/overlap.hpp"
+
+namespace diefill::dem {
+
+CircleMeasurement measure_circle(const MeasurementCircle& circle, const Particles<2>& p,
+                                 const std::vector<ContactRecord<2>>& contacts) {
+  CircleMeasurement m;
+  const double area = std::numbers::pi * circle.radius * circle.radius;
+  double solid = 0.0;
+  std::unordered_map<int64_t, size_t> inside;  // id -> memory index, centres inside
+  for (size_t i = 0; i < p.size(); ++i) {
+    const double d = (p.position[i] - circle.centre).norm();
+    solid += disk_disk_overlap(circle.radius, p.radius[i], d);
+    if (d <= circle.radius) inside[p.id[i]] = i;
+  }
+  m.solid_fraction = solid / area;
+  m.porosity = 1.0 - m.solid_fraction;
+  m.particles = static_cast<int>(inside.size());
+  long contact_ends = 0;
+  for (const auto& c : contacts) {
+    const Eigen::Vector2d f = force_on_i(c);
+    if (auto it = inside.find(c.id_i); it != inside.end()) {
+      m.stress += f * (c.contact_point - p.position[it->second]).transpose();
+      ++contact_ends;
+    }
+    if (c.wall) continue;
+    if (auto it = inside.find(c.id_j_or_wall); it != inside.end()) {
+      m.stress += (-f) * (c.contact_point - p.position[it->second]).transpose();
+      ++contact_ends;
+    }
+  }
+  m.stress /= area;
+  m.mean_pressure = -m.stress.trace() / 2.0;
+  m.coordination = m.particles > 0 ? double(contact_ends) / m.particles : 0.0;
+  return m;
+}
+
+RegionFill measure_region(const geometry::Box& region, const Particles<2>& p) {
+  RegionFill fill;
+  double r_max = 0.0;
+  for (double r : p.radius) r_max = std::max(r_max, r);
+  double solid = 0.0;
+  for (size_t i = 0; i < p.size(); ++i) {
+    solid += disk_box_overlap(p.position[i], p.radius[i], region);
+    fill.particles += region.contains(p.position[i]);
+  }
+  fill.solid_fraction = solid / region.area();
+  if (r_max <= 0.0) {
+    fill.empty_fraction = 1.0;
+    return fill;
+  }
+  // Cells of about 2 r_max that tile the region exactly.
+  const int nx = std::max(1, static_cast<int>(std::round(region.width() / (2.0 * r_max))));
+  const int ny = std::max(1, static_cast<int>(std::round(region.height() / (2.0 * r_max))));
+  const double hx = region.width() / nx, hy = region.height() / ny;
+  std::vector<double> cell_solid(static_cast<size_t>(nx) * ny, 0.0);
+  for (size_t i = 0; i < p.size(); ++i) {
+    const Eigen::Vector2d& x = p.position[i];
+    const double r = p.radius[i];
+    const int i0 = std::max(0, static_cast<int>(std::floor((x.x() - r - region.min.x()) / hx)));
+    const int i1 = std::min(nx - 1, static_cast<int>(std::floor((x.x() + r - region.min.x()) / hx)));
+    const int j0 = std::max(0, static_cast<int>(std::floor((x.y() - r - region.min.y()) / hy)));
+    const int j1 = std::min(ny - 1, static_cast<int>(std::floor((x.y() + r - region.min.y()) / hy)));
+    for (int j = j0; j <= j1; ++j) {
+      for (int k = i0; k <= i1; ++k) {
+        const geometry::Box cell{region.min + Eigen::Vector2d(k * hx, j * hy),
+                                 region.min + Eigen::Vector2d((k + 1) * hx, (j + 1) * hy)};
+        cell_solid[static_cast<size_t>(j) * nx + k] += disk_box_overlap(x, r, cell);
+      }
+    }
+  }
+  const double threshold = 0.05 * hx * hy;
+  const long empty = std::count_if(cell_solid.begin(), cell_solid.end(), [&](double s) { return s < threshold; });
+  fill.empty_fraction = double(empty) / double(cell_solid.size());
+  return fill;
+}
+
+}  // namespace diefill::dem

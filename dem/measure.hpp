@@ -1,0 +1,49 @@
+#pragma once
+// Measurements of a packing, as PFC users know them: measurement circles
+// (solid fraction and porosity from exact overlap areas, coordination number,
+// Love-Weber average stress), and the fill of the study's named regions.
+
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "dem/particles.hpp"
+#include "dem/state.hpp"
+#include "geometry/box.hpp"
+
+namespace diefill::dem {
+
+struct MeasurementCircle {
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius = 0.0;
+};
+
+struct CircleMeasurement {
+  double solid_fraction = 0.0;  // particle area inside the circle over its area (exact overlaps)
+  double porosity = 1.0;        // 1 - solid_fraction
+  int particles = 0;            // particles whose centre lies inside
+  double coordination = 0.0;    // contacts per particle, over particles whose centre lies inside
+  // Love-Weber average stress, tension positive: (1/A) sum over the particles
+  // inside, over their contacts, of force on the particle x (contact point - centre).
+  Eigen::Matrix2d stress = Eigen::Matrix2d::Zero();
+  double mean_pressure = 0.0;   // -trace(stress) / 2, compression positive
+};
+
+CircleMeasurement measure_circle(const MeasurementCircle& circle, const Particles<2>& particles,
+                                 const std::vector<ContactRecord<2>>& contacts);
+
+// The force a contact exerts on particle i (normal force pushes i away from the other body).
+inline Eigen::Vector2d force_on_i(const ContactRecord<2>& c) { return -c.normal_force * c.normal + c.shear_force; }
+
+struct RegionFill {
+  double solid_fraction = 0.0;  // particle area inside the region over its area (exact)
+  int particles = 0;            // particles whose centre lies inside
+  // Share of the region's area that is empty: cells of a grid of spacing
+  // 2 r_max over the region holding less than 5 % solid. A pore between
+  // touching disks is smaller than a cell; a cavity the powder left is not.
+  double empty_fraction = 0.0;
+};
+
+RegionFill measure_region(const geometry::Box& region, const Particles<2>& particles);
+
+}  // namespace diefill::dem
