@@ -91,12 +91,43 @@ struct DemOutput {
   bool operator==(const DemOutput&) const = default;
 };
 
+struct Circle {
+  Vec2 centre{0.0, 0.0};
+  double radius = 0.0;
+  bool operator==(const Circle&) const = default;
+};
+
+// A regular pattern of measurement circles over a named region: centres on a
+// square grid of `spacing`, each circle wholly inside the region.
+struct CirclePattern {
+  std::string region;
+  double radius = 0.0;
+  double spacing = 0.0;
+  bool operator==(const CirclePattern&) const = default;
+};
+
+struct DemMeasure {
+  std::vector<Circle> circles;          // given one by one
+  std::optional<CirclePattern> pattern;  // and/or a pattern over a region
+  bool operator==(const DemMeasure&) const = default;
+};
+
+// Particles whose position, velocity and force are recorded every `interval` cycles.
+struct DemHistory {
+  std::vector<long> ids;  // particle ids
+  long every = 0;         // and every Nth id (0: none)
+  long interval = 100;    // cycles between samples
+  bool operator==(const DemHistory&) const = default;
+};
+
 struct DemSettings {
   unsigned seed = 1;   // particle generation; the same seed gives the same run
   double skin = 0.0;   // Verlet skin, m; 0 picks 0.5 radius_min
   DemTimeStep time_step;
   DemEnd end;
   DemOutput output;
+  DemMeasure measure;
+  DemHistory history;
   bool operator==(const DemSettings&) const = default;
 };
 
@@ -136,6 +167,10 @@ struct Study {
   std::string text;
 
   const Region* region(const std::string& name) const;
+  // Every measurement circle: the listed ones, then the pattern's row by row.
+  std::vector<Circle> measurement_circles() const;
+  // The particle ids whose histories are recorded, ascending.
+  std::vector<long> history_ids() const;
   double dem_skin() const { return dem.skin > 0.0 ? dem.skin : 0.5 * powder.radius_min; }
   double compare_spacing() const { return compare.spacing > 0.0 ? compare.spacing : cfd.cell_size; }
 

@@ -239,6 +239,7 @@ class Section {
   }
 
   const toml::table& table() const { return table_; }
+  const Context& context() const { return context_; }
 
  private:
   static const toml::table& empty_table() {
@@ -410,6 +411,45 @@ DemSettings read_dem(Section s) {
     e.finish();
   }
   {
+    Section m = s.section("measure");
+    if (m.has("circles")) {
+      for (const toml::node& n : m.array("circles")) {
+        const toml::table* t = n.as_table();
+        if (!t) m.fail("circles", "each circle must be a table { centre = [x, y], radius = r }.");
+        Section c(*t, m.key_path("circles"), m.context());
+        const toml::node* centre = c.find("centre");
+        if (!centre) c.fail("centre", "missing; each circle needs centre = [x, y] and radius.");
+        Circle circle{c.point(*centre, "centre", "centre"), c.number("radius", std::nullopt, positive, "a radius > 0 in metres")};
+        c.finish();
+        d.measure.circles.push_back(circle);
+      }
+    }
+    if (m.has("pattern")) {
+      const toml::node* node = m.find("pattern");
+      if (!node->is_table()) m.fail("pattern", "must be a table { region = \"main\", radius = r, spacing = s }.");
+      Section c(*node->as_table(), m.key_path("pattern"), m.context());
+      CirclePattern pattern;
+      pattern.region = c.text("region", std::nullopt);
+      pattern.radius = c.number("radius", std::nullopt, positive, "a circle radius > 0 in metres");
+      pattern.spacing = c.number("spacing", std::nullopt, positive, "a spacing > 0 in metres");
+      c.finish();
+      d.measure.pattern = pattern;
+    }
+    m.finish();
+  }
+  {
+    Section h = s.section("history");
+    if (h.has("ids")) {
+      for (const toml::node& n : h.array("ids")) {
+        if (!n.is_integer() || *n.value<int64_t>() < 0) h.fail("ids", "must list particle ids, whole numbers >= 0.");
+        d.history.ids.push_back(static_cast<long>(*n.value<int64_t>()));
+      }
+    }
+    d.history.every = h.integer("every", 0, 0, 1'000'000'000L, "a stride >= 0 (0: none)");
+    d.history.interval = h.integer("interval", 100, 1, 1'000'000'000L, "a number of cycles >= 1");
+    h.finish();
+  }
+  {
     Section o = s.section("output");
     d.output.frame_interval = o.number("frame_interval", 0.05, positive, "a simulated time > 0 in seconds");
     d.output.checkpoint_interval = o.number("checkpoint_interval", 0.25, positive, "a simulated time > 0 in seconds");
@@ -468,6 +508,39 @@ CompareSettings read_compare(Section s) {
   return c;
 }
 
+// What the [dem] section names must exist in the die and the fill.
+void check_dem_against_die(const Study& study, const Context& context) {
+  const auto& measure = study.dem.measure;
+  for (const Circle& c : measure.circles) {
+    const Box bounds{c.centre - Vec2(c.radius, c.radius), c.centre + Vec2(c.radius, c.radius)};
+    if (study.die.outline.area_inside(bounds) < bounds.area() * (1.0 - 1e-9)) {
+      throw StudyError(fmt::format("{}: dem.measure.circles: the circle at ({}, {}) of radius {} reaches outside the "
+                                   "die; a measurement circle must lie wholly inside it.",
+                                   context.file, c.centre.x(), c.centre.y(), c.radius));
+    }
+  }
+  if (measure.pattern) {
+    const Region* region = study.region(measure.pattern->region);
+    if (!region) {
+      std::string names;
+      for (const Region& r : study.die.regions) names += (names.empty() ? "" : ", ") + r.name;
+      throw StudyError(fmt::format("{}: dem.measure.pattern.region = \"{}\": no such region; the die has: {}.",
+                                   context.file, measure.pattern->region, names.empty() ? "none" : names));
+    }
+    if (study.measurement_circles().size() == measure.circles.size()) {
+      throw StudyError(fmt::format("{}: dem.measure.pattern: no circle of radius {} fits in region '{}'; use a "
+                                   "smaller radius.", context.file, measure.pattern->radius, region->name));
+    }
+  }
+  const long count = study.powder.particle_count();
+  for (long id : study.dem.history.ids) {
+    if (id >= count) {
+      throw StudyError(fmt::format("{}: dem.history.ids: particle {} does not exist; ids run from 0 to {}.",
+                                   context.file, id, count - 1));
+    }
+  }
+}
+
 // Applies one override to the raw table, creating sections as needed.
 void apply_override(toml::table& root, const Override& o, const std::string& file) {
   std::vector<std::string> parts;
@@ -519,6 +592,32 @@ const Region* Study::region(const std::string& wanted) const {
   return nullptr;
 }
 
+std::vector<Circle> Study::measurement_circles() const {
+  std::vector<Circle> circles = dem.measure.circles;
+  if (!dem.measure.pattern) return circles;
+  const CirclePattern& p = *dem.measure.pattern;
+  const Region* r = region(p.region);
+  if (!r) return circles;
+  // Centres from one radius inside the region's corner, `spacing` apart, each circle wholly inside.
+  const double slack = 1e-12 * (r->box.width() + r->box.height());
+  for (double y = r->box.min.y() + p.radius; y <= r->box.max.y() - p.radius + slack; y += p.spacing) {
+    for (double x = r->box.min.x() + p.radius; x <= r->box.max.x() - p.radius + slack; x += p.spacing) {
+      circles.push_back({{x, y}, p.radius});
+    }
+  }
+  return circles;
+}
+
+std::vector<long> Study::history_ids() const {
+  std::vector<long> ids = dem.history.ids;
+  if (dem.history.every > 0) {
+    for (long id = 0; id < powder.particle_count(); id += dem.history.every) ids.push_back(id);
+  }
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  return ids;
+}
+
 Override Override::parse(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0) {
@@ -554,6 +653,7 @@ Study parse_study(const std::string& text, const std::filesystem::path& file, co
   study.die = read_die(top.section("die", true));
   study.powder = read_powder(top.section("powder", true), study.die);
   study.dem = read_dem(top.section("dem", true));
+  check_dem_against_die(study, context);
   study.cfd = read_cfd(top.section("cfd", true));
   study.compare = read_compare(top.section("compare"));
   top.finish();
@@ -626,6 +726,23 @@ toml::table box_table(const Box& b) {
   return toml::table{{"min", point_array(b.min)}, {"max", point_array(b.max)}};
 }
 
+toml::table measure_table(const DemMeasure& m) {
+  toml::array circles;
+  for (const Circle& c : m.circles) circles.push_back(toml::table{{"centre", point_array(c.centre)}, {"radius", c.radius}});
+  toml::table t{{"circles", circles}};
+  if (m.pattern) {
+    t.insert("pattern", toml::table{{"region", m.pattern->region}, {"radius", m.pattern->radius},
+                                    {"spacing", m.pattern->spacing}});
+  }
+  return t;
+}
+
+toml::table history_table(const DemHistory& h) {
+  toml::array ids;
+  for (long id : h.ids) ids.push_back(static_cast<int64_t>(id));
+  return toml::table{{"ids", ids}, {"every", static_cast<int64_t>(h.every)}, {"interval", static_cast<int64_t>(h.interval)}};
+}
+
 }  // namespace
 
 std::string to_toml(const Study& s) {
@@ -665,6 +782,8 @@ std::string to_toml(const Study& s) {
       {"end", toml::table{{"cycles", static_cast<int64_t>(d.end.cycles)}, {"time", d.end.time},
                           {"equilibrium", d.end.equilibrium}, {"force_ratio", d.end.force_ratio},
                           {"kinetic_ratio", d.end.kinetic_ratio}}},
+      {"measure", measure_table(d.measure)},
+      {"history", history_table(d.history)},
       {"output", toml::table{{"frame_interval", d.output.frame_interval},
                              {"checkpoint_interval", d.output.checkpoint_interval}, {"vtk", d.output.vtk}}}});
 

@@ -3,6 +3,7 @@ add_library(diefill_dem_io
   frame.cpp
   checkpoint.cpp
   run.cpp
+  history.cpp
 )
 add_library(diefill::dem_io ALIAS diefill_dem_io)
 target_link_libraries(diefill_dem_io

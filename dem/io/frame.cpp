@@ -71,12 +71,47 @@ void write_series(const std::filesystem::path& path, const std::string& stem, co
 
 }  // namespace
 
+FrameMeasurements measure_frame(const Study& study, const Particles<2>& particles,
+                                const std::vector<ContactRecord<2>>& contacts) {
+  FrameMeasurements m;
+  m.circles = study.measurement_circles();
+  for (const Circle& c : m.circles) m.circle_results.push_back(measure_circle({c.centre, c.radius}, particles, contacts));
+  for (const Region& r : study.die.regions) {
+    m.region_names.push_back(r.name);
+    m.region_boxes.push_back(r.box);
+    m.region_results.push_back(measure_region(r.box, particles));
+  }
+  return m;
+}
+
+void write_measurement_csvs(const std::filesystem::path& dem_dir, const FrameInfo& info, const FrameMeasurements& m) {
+  std::string circles = fmt::format("# measurement circles at t = {} s, cycle {}\n", info.time, info.cycle);
+  circles += "circle,x,y,radius,solid_fraction,porosity,particles,coordination,stress_xx,stress_yy,stress_xy,mean_pressure\n";
+  for (size_t k = 0; k < m.circles.size(); ++k) {
+    const auto& c = m.circles[k];
+    const auto& r = m.circle_results[k];
+    circles += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{}\n", k, c.centre.x(), c.centre.y(), c.radius,
+                           r.solid_fraction, r.porosity, r.particles, r.coordination, r.stress(0, 0), r.stress(1, 1),
+                           r.stress(0, 1), r.mean_pressure);
+  }
+  io::write_file_atomically(dem_dir / "measurements.csv", circles);
+  std::string regions = fmt::format("# region fill at t = {} s, cycle {}\n", info.time, info.cycle);
+  regions += "region,area,solid_fraction,particles,empty_fraction\n";
+  for (size_t k = 0; k < m.region_names.size(); ++k) {
+    const auto& r = m.region_results[k];
+    regions += fmt::format("{},{},{},{},{}\n", m.region_names[k], m.region_boxes[k].area(), r.solid_fraction,
+                           r.particles, r.empty_fraction);
+  }
+  io::write_file_atomically(dem_dir / "regions.csv", regions);
+}
+
 std::filesystem::path frame_path(const std::filesystem::path& dem_dir, int index) {
   return dem_dir / "frames" / fmt::format("frame_{:06d}.h5", index);
 }
 
 void write_frame_hdf5(const std::filesystem::path& dem_dir, const Study& study, const FrameInfo& info,
-                      const Particles<2>& p, const std::vector<ContactRecord<2>>& contacts) {
+                      const Particles<2>& p, const std::vector<ContactRecord<2>>& contacts,
+                      const FrameMeasurements& measured) {
   std::filesystem::create_directories(dem_dir / "frames");
   const std::vector<size_t> order = id_order(p);
   const size_t n = p.size(), m = contacts.size();
@@ -94,7 +129,9 @@ void write_frame_hdf5(const std::filesystem::path& dem_dir, const Study& study, 
     mass[k] = p.mass[i];
   }
   std::vector<int64_t> kind(m), id_i(m), id_j(m);
-  std::vector<double> point(2 * m), normal(2 * m), normal_force(m), shear(2 * m);
+  std::vector<double> point(2 * m), normal(2 * m), normal_force(m), shear(2 * m), branch(4 * m), magnitude(m);
+  std::unordered_map<int64_t, size_t> index_of;
+  for (size_t i = 0; i < n; ++i) index_of[p.id[i]] = i;
   for (size_t c = 0; c < m; ++c) {
     const auto& r = contacts[c];
     kind[c] = r.wall ? 1 : 0;
@@ -107,6 +144,36 @@ void write_frame_hdf5(const std::filesystem::path& dem_dir, const Study& study, 
     normal_force[c] = r.normal_force;
     shear[2 * c] = r.shear_force.x();
     shear[2 * c + 1] = r.shear_force.y();
+    // Force chains: the branch from particle i's centre to the other centre (or the wall contact point).
+    const Eigen::Vector2d a = p.position[index_of.at(r.id_i)];
+    const Eigen::Vector2d b = r.wall ? r.contact_point : p.position[index_of.at(r.id_j_or_wall)];
+    branch[4 * c] = a.x();
+    branch[4 * c + 1] = a.y();
+    branch[4 * c + 2] = b.x();
+    branch[4 * c + 3] = b.y();
+    magnitude[c] = (r.normal_force * r.normal - r.shear_force).norm();
+  }
+  const size_t k = measured.circles.size(), q = measured.region_names.size();
+  std::vector<double> circle_geometry, circle_values, stress;
+  std::vector<int64_t> circle_particles;
+  for (size_t i = 0; i < k; ++i) {
+    const auto& c = measured.circles[i];
+    const auto& r = measured.circle_results[i];
+    circle_geometry.insert(circle_geometry.end(), {c.centre.x(), c.centre.y(), c.radius});
+    circle_values.insert(circle_values.end(), {r.solid_fraction, r.porosity, r.coordination, r.mean_pressure});
+    stress.insert(stress.end(), {r.stress(0, 0), r.stress(1, 1), r.stress(0, 1)});
+    circle_particles.push_back(r.particles);
+  }
+  std::vector<double> region_solid, region_empty, region_boxes;
+  std::vector<int64_t> region_particles;
+  std::string region_names;
+  for (size_t i = 0; i < q; ++i) {
+    region_solid.push_back(measured.region_results[i].solid_fraction);
+    region_empty.push_back(measured.region_results[i].empty_fraction);
+    region_particles.push_back(measured.region_results[i].particles);
+    const auto& b = measured.region_boxes[i];
+    region_boxes.insert(region_boxes.end(), {b.min.x(), b.min.y(), b.max.x(), b.max.y()});
+    region_names += (i ? "," : "") + measured.region_names[i];
   }
   io::write_hdf5_atomically(frame_path(dem_dir, info.index), [&](io::Hdf5File& f) {
     f.set_attribute("/", "format", std::string("diefill-dem-frame-1"));
@@ -132,6 +199,21 @@ void write_frame_hdf5(const std::filesystem::path& dem_dir, const Study& study, 
     f.write("contacts/normal", normal, {m, 2});
     f.write("contacts/normal_force", normal_force);
     f.write("contacts/shear_force", shear, {m, 2});
+    f.write("contacts/branch", branch, {m, 4});
+    f.write("contacts/force_magnitude", magnitude);
+    f.write("circles/geometry", circle_geometry, {k, 3});
+    f.set_attribute("circles/geometry", "columns", std::string("x,y,radius"));
+    f.write("circles/values", circle_values, {k, 4});
+    f.set_attribute("circles/values", "columns", std::string("solid_fraction,porosity,coordination,mean_pressure"));
+    f.write("circles/stress", stress, {k, 3});
+    f.set_attribute("circles/stress", "columns", std::string("xx,yy,xy"));
+    f.write("circles/particles", circle_particles);
+    f.write("regions/solid_fraction", region_solid);
+    f.write("regions/empty_fraction", region_empty);
+    f.write("regions/particles", region_particles);
+    f.write("regions/box", region_boxes, {q, 4});
+    f.set_attribute("regions/box", "columns", std::string("xmin,ymin,xmax,ymax"));
+    f.set_attribute("regions", "names", region_names);
   });
 }
 

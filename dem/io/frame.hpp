@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "dem/measure.hpp"
 #include "dem/particles.hpp"
 #include "dem/state.hpp"
 #include "geometry/study.hpp"
@@ -27,11 +28,29 @@ struct FrameInfo {
   std::string end_reason;  // "running" except in the last frame
 };
 
+// What a frame measures of its packing (dem/measure.hpp), in study order.
+struct FrameMeasurements {
+  std::vector<Circle> circles;
+  std::vector<CircleMeasurement> circle_results;
+  std::vector<std::string> region_names;
+  std::vector<geometry::Box> region_boxes;
+  std::vector<RegionFill> region_results;
+};
+
+FrameMeasurements measure_frame(const Study& study, const Particles<2>& particles,
+                                const std::vector<ContactRecord<2>>& contacts);
+
 std::filesystem::path frame_path(const std::filesystem::path& dem_dir, int index);
 
 // Writes frames/frame_NNNNNN.h5 (particles in id order) with the study's text as provenance.
 void write_frame_hdf5(const std::filesystem::path& dem_dir, const Study& study, const FrameInfo& info,
-                      const Particles<2>& particles, const std::vector<ContactRecord<2>>& contacts);
+                      const Particles<2>& particles, const std::vector<ContactRecord<2>>& contacts,
+                      const FrameMeasurements& measurements);
+
+// The final state's measurements as CSV: measurements.csv (one row per circle)
+// and regions.csv (one row per named region).
+void write_measurement_csvs(const std::filesystem::path& dem_dir, const FrameInfo& info,
+                            const FrameMeasurements& measurements);
 
 // Writes vtk/particles_NNNNNN.vtp and vtk/contacts_NNNNNN.vtp, and rewrites the
 // two .pvd series files listing every frame up to this one.

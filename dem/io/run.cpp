@@ -12,6 +12,7 @@
 
 #include "dem/io/checkpoint.hpp"
 #include "dem/io/frame.hpp"
+#include "dem/io/history.hpp"
 #include "dem/simulation.hpp"
 #include "io/atomic_write.hpp"
 
@@ -47,7 +48,8 @@ void prepare_output(const std::filesystem::path& dir, bool resume) {
   if (!resume) {
     // A fresh run replaces a previous run's output rather than mixing with it.
     for (const char* stale : {"frames", "vtk"}) std::filesystem::remove_all(dir / stale, ec);
-    for (const char* stale : {"checkpoint.h5", "checkpoint.previous.h5", "summary.json"}) {
+    for (const char* stale : {"checkpoint.h5", "checkpoint.previous.h5", "summary.json", "history.h5",
+                              "measurements.csv", "regions.csv"}) {
       std::filesystem::remove(dir / stale, ec);
     }
   }
@@ -109,11 +111,16 @@ RunSummary run_study(const Study& study, const RunOptions& options) {
     }
     sim.restore(book.state);
   }
+  // Samples at the checkpoint's own cycle are taken again in the pass below.
+  ParticleHistory history = options.resume && std::filesystem::exists(dir / "history.h5")
+                                ? ParticleHistory::read(dir / "history.h5", sim.cycle())
+                                : ParticleHistory(study.history_ids());
 
   const auto start = Clock::now();
   const double wall_before = book.wall_seconds;
   const long first_cycle = sim.cycle();
   auto save_checkpoint = [&] {
+    if (!history.empty()) history.write(dir / "history.h5");  // before the checkpoint that refers to it
     book.state = sim.snapshot();
     book.wall_seconds = wall_before + seconds_since(start);
     write_checkpoint(dir, book);
@@ -124,7 +131,9 @@ RunSummary run_study(const Study& study, const RunOptions& options) {
                    to_string(sim.end_reason())};
     const auto contacts = sim.contacts();
     book.frame_times.push_back(sim.time());
-    write_frame_hdf5(dir, study, info, sim.particles(), contacts);
+    const FrameMeasurements measured = measure_frame(study, sim.particles(), contacts);
+    write_frame_hdf5(dir, study, info, sim.particles(), contacts, measured);
+    if (sim.end_reason() != EndReason::running) write_measurement_csvs(dir, info, measured);
     if (study.dem.output.vtk) write_frame_vtk(dir, info, sim.particles(), contacts, book.frame_times);
     ++book.next_frame;
     last_frame_cycle = sim.cycle();
@@ -148,6 +157,9 @@ RunSummary run_study(const Study& study, const RunOptions& options) {
   // The order inside one pass (frame, end, checkpoint, step) is the same in a
   // fresh and a resumed run, so both take the same steps.
   while (true) {
+    if (!history.empty() && sim.cycle() % study.dem.history.interval == 0) {
+      history.sample(sim.time(), sim.cycle(), sim.particles(), sim.contacts());
+    }
     if (sim.time() >= book.next_frame * frame_interval * (1.0 - 1e-12)) write_frame();
     if (sim.end_reason() != EndReason::running) break;
     if (sim.time() >= book.next_checkpoint_time) {

@@ -52,5 +52,9 @@ for name in a:
             sys.exit(f"FAIL: {name} {key} differs")
     if fa.attrs["cycle"] != fb.attrs["cycle"]:
         sys.exit(f"FAIL: {name} cycle differs")
-print(f"all {len(a)} frames identical bit for bit")
+ha, hb = h5py.File(f"{whole}/history.h5", "r"), h5py.File(f"{killed}/history.h5", "r")
+for key in ("cycle", "position", "velocity", "force"):
+    if not np.array_equal(ha[key][:], hb[key][:]):
+        sys.exit(f"FAIL: history {key} differs")
+print(f"all {len(a)} frames and the particle histories identical bit for bit")
 PY

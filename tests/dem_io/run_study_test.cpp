@@ -67,6 +67,21 @@ TEST(RunStudy, EveryFrameKeepsAllParticlesInsideTheDie) {
     EXPECT_EQ(f.string_attribute("/", "study_text"), study.text);  // provenance
   }
   EXPECT_TRUE(fs::exists(dir / "summary.json"));
+  EXPECT_TRUE(fs::exists(dir / "measurements.csv"));
+  EXPECT_TRUE(fs::exists(dir / "regions.csv"));
+  // Every frame carries the measurements: one row per circle and per region.
+  const io::Hdf5File last = io::Hdf5File::open_read(frame_path(dir, summary.frames - 1));
+  std::vector<hsize_t> shape;
+  last.read_doubles("circles/values", &shape);
+  EXPECT_EQ(shape[0], study.measurement_circles().size());
+  EXPECT_EQ(last.read_doubles("regions/solid_fraction").size(), study.die.regions.size());
+  // The history holds every 25th particle, sampled every 100 cycles from cycle 0.
+  const io::Hdf5File history = io::Hdf5File::open_read(dir / "history.h5");
+  EXPECT_EQ(history.read_integers("id").size(), study.history_ids().size());
+  const auto cycles = history.read_integers("cycle");
+  ASSERT_FALSE(cycles.empty());
+  EXPECT_EQ(cycles.front(), 0);
+  EXPECT_EQ(cycles.size(), static_cast<size_t>(summary.cycles / 100 + 1));
   EXPECT_TRUE(fs::exists(dir / "vtk" / "particles.pvd"));
   // ParaView's reader (VTK) opens the last frame and finds every particle and its fields.
   vtkNew<vtkXMLPolyDataReader> reader;
@@ -110,6 +125,12 @@ TEST(RunStudy, InterruptedRunResumesBitForBit) {
   EXPECT_EQ(resumed.frames, uninterrupted.frames);
   EXPECT_EQ(resumed.time, uninterrupted.time);  // bit for bit, not within a tolerance
   EXPECT_EQ(final_positions(parts, resumed.frames), final_positions(whole, uninterrupted.frames));
+  // Histories too: the samples after the checkpoint were dropped and taken again.
+  const auto history_whole = io::Hdf5File::open_read(whole / "history.h5");
+  const auto history_parts = io::Hdf5File::open_read(parts / "history.h5");
+  EXPECT_EQ(history_whole.read_integers("cycle"), history_parts.read_integers("cycle"));
+  EXPECT_EQ(history_whole.read_doubles("velocity"), history_parts.read_doubles("velocity"));
+  EXPECT_EQ(history_whole.read_doubles("force"), history_parts.read_doubles("force"));
   for (int k = 0; k < uninterrupted.frames; ++k) {
     const auto a = io::Hdf5File::open_read(frame_path(whole, k)).read_doubles("particles/velocity");
     const auto b = io::Hdf5File::open_read(frame_path(parts, k)).read_doubles("particles/velocity");
