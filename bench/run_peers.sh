@@ -66,7 +66,7 @@ mkdir -p logs
 python3 gen_data.py > logs/gen_data.log 2>&1 || { echo "gen_data.py failed (see $work/peers/logs/gen_data.log)" >&2; exit 1; }
 
 export OMP_NUM_THREADS=1
-MPI="mpirun -np 2 --allow-run-as-root --oversubscribe"
+MPI=(mpirun -np 2 --allow-run-as-root --oversubscribe)
 cores=$(getconf _NPROCESSORS_ONLN)
 cpu=$(grep -m1 'model name' /proc/cpuinfo | sed 's/.*: //')
 echo "machine: $cores cores, $cpu; load average at start: $(cut -d' ' -f1-3 /proc/loadavg)"
@@ -81,9 +81,9 @@ run_one() {  # code case ranks rep
   case $code in
     lammps|liggghts)
       local exe=lmp; [ "$code" = liggghts ] && exe=liggghts
-      cmd=($exe -in "$code/in.$case" -log "$log")
+      cmd=("$exe" -in "$code/in.$case" -log "$log")
       [ -z "$steps" ] || cmd+=(-var nsteps "$steps")
-      [ "$np" = 1 ] || cmd=($MPI "${cmd[@]}")
+      [ "$np" = 1 ] || cmd=("${MPI[@]}" "${cmd[@]}")
       [ "$case" = model1_2d ] && dump=final_model1_$code.dump
       rm -f "$dump"
       "${cmd[@]}" > "$log.screen" 2>&1

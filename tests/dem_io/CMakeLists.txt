@@ -7,3 +7,8 @@ gtest_discover_tests(dem_io_tests PROPERTIES LABELS "e2e")
 add_test(NAME dem.kill_and_resume
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/kill_and_resume_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
 set_tests_properties(dem.kill_and_resume PROPERTIES LABELS "e2e" TIMEOUT 300)
+
+# The force-chain snapshot writer (scripts/plot_dem_snapshot.py) on a real frame.
+add_test(NAME dem.snapshot_png
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/snapshot_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
+set_tests_properties(dem.snapshot_png PROPERTIES LABELS "e2e" TIMEOUT 120)

@@ -1,0 +1,115 @@
+#!/usr/bin/python3
+"""Draws a DEM frame like the reference study's figures 19-25: the die, the disks
+to scale coloured by speed or by local solid fraction, and the contact force
+chains as lines whose width is proportional to the normal force (figure 22).
+
+    scripts/plot_dem_snapshot.py out/STUDY/dem/frames/frame_000012.h5 -o snapshot.png
+        [--colour speed|solid_fraction] [--no-chains] [--svg]
+"""
+import argparse
+import sys
+import tomllib
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import LineCollection, PatchCollection  # noqa: E402
+from matplotlib.patches import Circle  # noqa: E402
+
+
+def die_edges(study_text):
+    """The outline's edges and their kinds, from the study text stored in the frame."""
+    text = "\n".join(line for line in study_text.splitlines() if not line.startswith("# --set"))
+    die = tomllib.loads(text)["die"]
+    corners = [tuple(c) for c in die["outline"]][:-1]
+    open_edges, vents = set(die.get("open_edges", [])), set(die.get("vent_edges", []))
+    edges = []
+    for i, a in enumerate(corners):
+        b = corners[(i + 1) % len(corners)]
+        kind = "atmosphere" if i in open_edges else "vent" if i in vents else "wall"
+        edges.append((a, b, kind))
+    return edges
+
+
+def local_solid_fraction(position, radius, cell):
+    """Solid fraction of the cell around each particle (centre-binned disk areas)."""
+    keys = np.floor(position / cell).astype(np.int64)
+    area = np.pi * radius**2
+    sums = {}
+    for k, a in zip(map(tuple, keys), area):
+        sums[k] = sums.get(k, 0.0) + a
+    return np.array([sums[tuple(k)] / cell**2 for k in keys])
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("frame", help="a DEM frame, out/STUDY/dem/frames/frame_NNNNNN.h5")
+    parser.add_argument("-o", "--output", required=True, help="PNG file to write")
+    parser.add_argument("--colour", choices=["speed", "solid_fraction"], default="speed")
+    parser.add_argument("--no-chains", action="store_true", help="leave out the force chains")
+    parser.add_argument("--svg", action="store_true", help="also write an SVG beside the PNG")
+    args = parser.parse_args()
+
+    try:
+        f = h5py.File(args.frame, "r")
+    except OSError as error:
+        sys.exit(f"plot_dem_snapshot: cannot read {args.frame}: {error}")
+    with f:
+        position = f["particles/position"][:]
+        radius = f["particles/radius"][:]
+        velocity = f["particles/velocity"][:]
+        branch = f["contacts/branch"][:]
+        normal_force = f["contacts/normal_force"][:]
+        time, cycle = float(f.attrs["time"]), int(f.attrs["cycle"])
+        study_name = f.attrs["study_name"]
+        study_text = f.attrs["study_text"]
+        study_name = study_name.decode() if isinstance(study_name, bytes) else study_name
+        study_text = study_text.decode() if isinstance(study_text, bytes) else study_text
+
+    edges = die_edges(study_text)
+    xs = [p[0] for a, b, _ in edges for p in (a, b)]
+    ys = [p[1] for a, b, _ in edges for p in (a, b)]
+    width, height = max(xs) - min(xs), max(ys) - min(ys)
+    fig, ax = plt.subplots(figsize=(2.0 + 7.0 * width / max(width, height), 1.0 + 8.0 * height / max(width, height)))
+
+    if args.colour == "speed":
+        values, label, cmap = np.linalg.norm(velocity, axis=1), "speed (m/s)", "viridis"
+    else:
+        values = local_solid_fraction(position, radius, 4.0 * radius.max())
+        label, cmap = "local solid fraction (-)", "cividis"
+    disks = PatchCollection([Circle(p, r) for p, r in zip(position, radius)], cmap=cmap, linewidths=0)
+    disks.set_array(values)
+    ax.add_collection(disks)
+    fig.colorbar(disks, ax=ax, label=label, shrink=0.8)
+
+    if not args.no_chains and len(normal_force) and normal_force.max() > 0:
+        segments = branch.reshape(-1, 2, 2)
+        widths = 4.0 * normal_force / normal_force.max()
+        keep = widths > 0.05
+        ax.add_collection(LineCollection(segments[keep], linewidths=widths[keep], colors="crimson", alpha=0.9))
+
+    style = {"wall": dict(color="black", lw=2.5), "atmosphere": dict(color="tab:blue", lw=2, ls="--"),
+             "vent": dict(color="tab:green", lw=3, ls=":")}
+    for a, b, kind in edges:
+        ax.plot([a[0], b[0]], [a[1], b[1]], **style[kind])
+
+    ax.set_aspect("equal")
+    margin = 0.03 * max(width, height)
+    ax.set_xlim(min(xs) - margin, max(xs) + margin)
+    ax.set_ylim(min(ys) - margin, max(ys) + margin)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    chains = "" if args.no_chains else ", force chains (line width ~ normal force)"
+    ax.set_title(f"{study_name}: DEM, t = {time:.3f} s (cycle {cycle})\n{len(radius)} particles{chains}", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(args.output, dpi=110)
+    if args.svg:
+        fig.savefig(args.output.rsplit(".", 1)[0] + ".svg")
+    print(f"wrote {args.output}")
+
+
+if __name__ == "__main__":
+    main()
