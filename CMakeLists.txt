@@ -33,7 +33,7 @@ endif()
 # VTK: vtkOpenFOAMReader (IOGeometry) and ParaView files (IOXML) for compare.
 # Debian's VTK is built with MPI, so its targets need MPI's C component.
 find_package(MPI REQUIRED COMPONENTS C)
-find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOGeometry IOXML)
+find_package(VTK 9 REQUIRED COMPONENTS CommonCore CommonDataModel IOGeometry IOXML IOParallel ParallelCore)
 
 if(DIEFILL_BUILD_TESTS)
   enable_testing()
@@ -42,8 +42,10 @@ endif()
 
 add_subdirectory(io)
 add_subdirectory(geometry)
+add_subdirectory(cfd_cases)
 add_subdirectory(dem)
 add_subdirectory(dem/io)
+add_subdirectory(compare)
 add_subdirectory(cli)
 if(DIEFILL_BUILD_TESTS)
   add_subdirectory(tests)

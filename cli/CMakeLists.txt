@@ -3,5 +3,7 @@ add_executable(diefill
   main.cpp
   check_command.cpp
   dem_command.cpp
+  cfd_command.cpp
+  compare_command.cpp
 )
-target_link_libraries(diefill PRIVATE diefill::geometry diefill::io diefill::dem_io CLI11::CLI11 fmt::fmt diefill_warnings)
+target_link_libraries(diefill PRIVATE diefill::geometry diefill::io diefill::dem_io diefill::cfd_cases diefill::compare CLI11::CLI11 fmt::fmt diefill_warnings)

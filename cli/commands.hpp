@@ -26,5 +26,7 @@ struct StudyOptions {
 
 Command add_check_command(CLI::App& app);
 Command add_dem_command(CLI::App& app);
+Command add_cfd_command(CLI::App& app);
+Command add_compare_command(CLI::App& app);
 
 }  // namespace diefill::cli

@@ -145,11 +145,15 @@ struct CfdSettings {
   double yield_stress = 0.0;    // interfoam, herschel_bulkley: yield stress, Pa
   double flow_index = 1.0;      // interfoam, herschel_bulkley: power-law index n
   double mixing_end_time = 40.0;  // mixing: simulated time, s (the thesis ran 40 s)
+  std::optional<Box> fill_region;  // where the CFD phases start; unset: powder.fill.region
+  const Box& start_region(const Fill& fill) const { return fill_region ? *fill_region : fill.region; }
   bool operator==(const CfdSettings&) const = default;
 };
 
 struct CompareSettings {
   double spacing = 0.0;  // m; 0 takes the CFD cell size
+  std::string profile_region = "main";   // columns of the pressure-depth profile
+  std::vector<std::string> die_regions;  // regions that make up the die cavity; empty: all
   bool operator==(const CompareSettings&) const = default;
 };
 

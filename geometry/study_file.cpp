@@ -460,7 +460,7 @@ DemSettings read_dem(Section s) {
   return d;
 }
 
-CfdSettings read_cfd(Section s) {
+CfdSettings read_cfd(Section s, const Die& die) {
   CfdSettings c;
   c.models.clear();
   const std::vector<std::string> known{"interfoam", "kinetic", "mixing"};
@@ -497,13 +497,40 @@ CfdSettings read_cfd(Section s) {
   c.flow_index = s.number("flow_index", 1.0, [](double v) { return v > 0.0 && v <= 2.0; },
                           "a power-law index in (0, 2]");
   c.mixing_end_time = s.number("mixing_end_time", 40.0, positive, "a simulated time > 0 in seconds");
+  if (s.has("fill_region")) {
+    c.fill_region = s.box("fill_region", "the CFD start region");
+    const double inside = die.outline.area_inside(*c.fill_region);
+    if (inside < c.fill_region->area() * (1.0 - 1e-9)) {
+      s.fail("fill_region", fmt::format("the CFD start region reaches outside the die: only {:.4g} of its {:.4g} m^2 "
+                                        "lie inside the outline. Move it inside.", inside, c.fill_region->area()));
+    }
+  }
   s.finish();
   return c;
 }
 
-CompareSettings read_compare(Section s) {
+CompareSettings read_compare(Section s, const Die& die) {
   CompareSettings c;
   c.spacing = s.number("spacing", 0.0, non_negative, "a grid spacing >= 0 in metres (0: the CFD cell size)");
+  auto known_region = [&](const std::string& name) {
+    return std::any_of(die.regions.begin(), die.regions.end(), [&](const Region& r) { return r.name == name; });
+  };
+  std::string names;
+  for (const Region& r : die.regions) names += (names.empty() ? "" : ", ") + r.name;
+  // The default names the thesis dies' main section; a die without one profiles its whole width.
+  c.profile_region = s.text("profile_region", "main");
+  if (s.has("profile_region") && !known_region(c.profile_region)) {
+    s.fail("profile_region", "names no region of the die; it has: " + (names.empty() ? "none" : names) + ".");
+  }
+  if (s.has("die_regions")) {
+    for (const toml::node& n : s.array("die_regions")) {
+      const auto name = n.value<std::string>();
+      if (!name || !known_region(*name)) {
+        s.fail("die_regions", "must list regions of the die; it has: " + (names.empty() ? "none" : names) + ".");
+      }
+      c.die_regions.push_back(*name);
+    }
+  }
   s.finish();
   return c;
 }
@@ -654,8 +681,8 @@ Study parse_study(const std::string& text, const std::filesystem::path& file, co
   study.powder = read_powder(top.section("powder", true), study.die);
   study.dem = read_dem(top.section("dem", true));
   check_dem_against_die(study, context);
-  study.cfd = read_cfd(top.section("cfd", true));
-  study.compare = read_compare(top.section("compare"));
+  study.cfd = read_cfd(top.section("cfd", true), study.die);
+  study.compare = read_compare(top.section("compare"), study.die);
   top.finish();
   study.source = file;
   study.text = provenance;
@@ -795,7 +822,11 @@ std::string to_toml(const Study& s) {
                                  {"bulk_packing", s.cfd.bulk_packing}, {"time_step", s.cfd.time_step},
                                  {"rheology", s.cfd.rheology}, {"yield_stress", s.cfd.yield_stress},
                                  {"flow_index", s.cfd.flow_index}, {"mixing_end_time", s.cfd.mixing_end_time}});
-  root.insert("compare", toml::table{{"spacing", s.compare.spacing}});
+  if (s.cfd.fill_region) root["cfd"].as_table()->insert("fill_region", box_table(*s.cfd.fill_region));
+  toml::array die_regions;
+  for (const std::string& r : s.compare.die_regions) die_regions.push_back(r);
+  root.insert("compare", toml::table{{"spacing", s.compare.spacing}, {"profile_region", s.compare.profile_region},
+                                     {"die_regions", die_regions}});
 
   std::ostringstream out;
   out << "# Resolved study " << s.name << " (every key, defaults filled in), from " << s.source.string() << "\n";

@@ -1,0 +1,16 @@
+# The comparison: both results on one grid, metrics and writers.
+add_library(diefill_compare
+  dem_frame.cpp
+  openfoam_case.cpp
+  cell_mapping.cpp
+  grid_fields.cpp
+  metrics.cpp
+  writers.cpp
+  run.cpp
+)
+add_library(diefill::compare ALIAS diefill_compare)
+target_include_directories(diefill_compare PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(diefill_compare
+  PUBLIC diefill::geometry diefill::dem diefill::io diefill::cfd_cases
+  PRIVATE VTK::CommonCore VTK::CommonDataModel VTK::IOGeometry VTK::IOParallel VTK::ParallelCore VTK::IOXML
+          nlohmann_json::nlohmann_json fmt::fmt diefill_warnings)

@@ -1,0 +1,39 @@
+#pragma once
+// Mapping cell data of a rectilinear CFD mesh onto the compare grid.
+//
+// The mapping is conservative: each grid cell gets the area-weighted average
+// of the CFD cells overlapping it, so integrals are preserved (sum of value x
+// area is the same on both sides, over the area the mesh covers). A field
+// constant over the mesh maps exactly; on a grid that coincides with the mesh
+// every cell value maps exactly. It is computed once from the geometry and
+// applied to every field (preCICE's habit).
+
+#include <vector>
+
+#include "geometry/box.hpp"
+#include "geometry/grid.hpp"
+
+namespace diefill::compare {
+
+class CellMapping {
+ public:
+  // `cells`: each CFD cell's extent in x and y (blockMesh cells are axis-aligned rectangles).
+  CellMapping(const std::vector<geometry::Box>& cells, const geometry::UniformGrid& grid);
+
+  // Per grid cell, the area-weighted average of `values` (one per CFD cell);
+  // NaN where no CFD cell overlaps.
+  std::vector<double> apply(const std::vector<double>& values) const;
+  // Per grid cell, the area the CFD mesh covers in it.
+  const std::vector<double>& covered_area() const { return covered_; }
+
+ private:
+  struct Weight {
+    int grid_cell;
+    int source_cell;
+    double area;
+  };
+  std::vector<Weight> weights_;
+  std::vector<double> covered_;
+};
+
+}  // namespace diefill::compare

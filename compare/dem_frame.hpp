@@ -1,0 +1,27 @@
+#pragma once
+// Reading a DEM frame written by `diefill dem` (docs/dem.md): the particles and
+// contacts at one time, as the coarse-graining in dem/ takes them.
+
+#include <filesystem>
+#include <vector>
+
+#include "dem/particles.hpp"
+#include "dem/state.hpp"
+
+namespace diefill::compare {
+
+struct DemFrame {
+  std::filesystem::path path;
+  int index = 0;
+  double time = 0.0;
+  long cycle = 0;
+  dem::Particles<2> particles;
+  std::vector<dem::ContactRecord<2>> contacts;
+};
+
+// The frame of `dem_dir` (out/STUDY/dem) closest to `time`, or the last one
+// when `time` < 0. Throws std::runtime_error naming what is missing: no DEM
+// output, no frames, or an unreadable (half-written) frame.
+DemFrame read_dem_frame(const std::filesystem::path& dem_dir, double time = -1.0);
+
+}  // namespace diefill::compare

@@ -1,0 +1,235 @@
+#include "compare/metrics.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "dem/coarse_grain.hpp"
+
+namespace diefill::compare {
+
+namespace {
+
+constexpr double g = 9.81;
+
+// Powder is "present" where the fraction is over half its packed value.
+bool dem_present(double solid_fraction, const Study& s) { return solid_fraction >= 0.5 * s.cfd.bulk_packing; }
+bool cfd_present(double alpha, const CfdPhases& phases) { return alpha >= 0.5 * phases.packed_fraction; }
+
+struct Accumulator {
+  double weight = 0.0, sum = 0.0, sum2 = 0.0;
+  void add(double value, double w) {
+    weight += w;
+    sum += w * value;
+    sum2 += w * value * value;
+  }
+  double mean() const { return weight > 0.0 ? sum / weight : 0.0; }
+  double std() const { return weight > 0.0 ? std::sqrt(std::max(0.0, sum2 / weight - mean() * mean())) : 0.0; }
+};
+
+double janssen(double depth, double k_mu, double density, double width) {
+  if (depth <= 0.0) return 0.0;
+  const double length = width / (2.0 * k_mu);
+  return density * g * length * (1.0 - std::exp(-depth / length));
+}
+
+// Area of die inside grid cell c that lies in box b.
+double cell_area_in(const GridFields& f, int i, int j, const geometry::Box& b) {
+  return geometry::overlap_area(f.grid.cell(i, j), b) * f.inside[static_cast<size_t>(f.grid.index(i, j))];
+}
+
+}  // namespace
+
+JanssenFit fit_janssen(const std::vector<double>& depth, const std::vector<double>& stress, double density,
+                       double width) {
+  JanssenFit fit;
+  auto sse = [&](double k_mu) {
+    double s = 0.0;
+    for (size_t k = 0; k < depth.size(); ++k) {
+      if (depth[k] > 0.0 && std::isfinite(stress[k])) s += std::pow(stress[k] - janssen(depth[k], k_mu, density, width), 2);
+    }
+    return s;
+  };
+  // Golden-section search on log(K mu_w) over [1e-4, 10]: from hydrostatic to strongly walled.
+  double a = std::log(1e-4), b = std::log(10.0);
+  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  double c = b - phi * (b - a), d = a + phi * (b - a);
+  for (int k = 0; k < 200; ++k) {
+    if (sse(std::exp(c)) < sse(std::exp(d))) {
+      b = d;
+    } else {
+      a = c;
+    }
+    c = b - phi * (b - a);
+    d = a + phi * (b - a);
+  }
+  fit.k_mu = std::exp(0.5 * (a + b));
+  fit.saturation_depth = width / (2.0 * fit.k_mu);
+  fit.saturation_stress = density * g * fit.saturation_depth;
+  int n = 0;
+  for (size_t k = 0; k < depth.size(); ++k) n += depth[k] > 0.0 && std::isfinite(stress[k]);
+  fit.rms_residual = n > 0 ? std::sqrt(sse(fit.k_mu) / n) : 0.0;
+  return fit;
+}
+
+Metrics compute_metrics(const Study& s, const GridFields& f, const DemFrame& dem, const CfdPhases& phases) {
+  Metrics m;
+  const auto& grid = f.grid;
+
+  // Per region: fill and density by each method.
+  for (const Region& region : s.die.regions) {
+    RegionMetrics r{region.name, {}, {}};
+    Accumulator dem_density, cfd_density;
+    double area = 0.0, dem_filled = 0.0, cfd_filled = 0.0;
+    for (int j = 0; j < grid.ny; ++j) {
+      for (int i = 0; i < grid.nx; ++i) {
+        const double a = cell_area_in(f, i, j, region.box);
+        if (a <= 0.0) continue;
+        const size_t c = static_cast<size_t>(grid.index(i, j));
+        area += a;
+        dem_density.add(f.dem_bulk_density[c], a);
+        if (dem_present(f.dem_solid_fraction[c], s)) dem_filled += a;
+        if (std::isfinite(f.cfd_density[c])) cfd_density.add(f.cfd_density[c], a);
+        if (std::isfinite(f.cfd_alpha[c]) && cfd_present(f.cfd_alpha[c], phases)) cfd_filled += a;
+      }
+    }
+    r.dem = {area > 0 ? dem_filled / area : 0.0, dem_density.mean(), dem_density.std()};
+    r.cfd = {area > 0 ? cfd_filled / area : 0.0, cfd_density.mean(), cfd_density.std()};
+    m.regions.push_back(r);
+  }
+
+  // The two density fields over the die.
+  {
+    Accumulator x, y;
+    double cross = 0.0, weight = 0.0, diff2 = 0.0;
+    for (size_t c = 0; c < f.inside.size(); ++c) {
+      if (f.inside[c] <= 0.0 || !std::isfinite(f.cfd_density[c]) || !std::isfinite(f.dem_bulk_density[c])) continue;
+      const double w = f.inside[c];
+      x.add(f.dem_bulk_density[c], w);
+      y.add(f.cfd_density[c], w);
+      cross += w * f.dem_bulk_density[c] * f.cfd_density[c];
+      diff2 += w * std::pow(f.dem_bulk_density[c] - f.cfd_density[c], 2);
+      weight += w;
+    }
+    const double covariance = weight > 0 ? cross / weight - x.mean() * y.mean() : 0.0;
+    m.density_correlation = (x.std() > 0 && y.std() > 0) ? covariance / (x.std() * y.std()) : 0.0;
+    m.density_rms_difference = weight > 0 ? std::sqrt(diff2 / weight) : 0.0;
+  }
+
+  // Share of the die regions each method leaves empty.
+  {
+    std::vector<const Region*> die_regions;
+    for (const Region& r : s.die.regions) {
+      const auto& names = s.compare.die_regions;
+      if (names.empty() || std::find(names.begin(), names.end(), r.name) != names.end()) die_regions.push_back(&r);
+    }
+    double area = 0.0, dem_empty = 0.0, cfd_empty = 0.0;
+    for (int j = 0; j < grid.ny; ++j) {
+      for (int i = 0; i < grid.nx; ++i) {
+        double a = 0.0;
+        for (const Region* r : die_regions) a += cell_area_in(f, i, j, r->box);
+        if (a <= 0.0) continue;
+        const size_t c = static_cast<size_t>(grid.index(i, j));
+        area += a;
+        if (!dem_present(f.dem_solid_fraction[c], s)) dem_empty += a;
+        if (!(std::isfinite(f.cfd_alpha[c]) && cfd_present(f.cfd_alpha[c], phases))) cfd_empty += a;
+      }
+    }
+    m.dem_empty_share = area > 0 ? dem_empty / area : 0.0;
+    m.cfd_empty_share = area > 0 ? cfd_empty / area : 0.0;
+  }
+
+  // Pressure against depth in the profile region's columns (the whole height of the die above it too).
+  {
+    const Region* column = s.region(s.compare.profile_region);
+    const geometry::Box box = column ? column->box : s.die.outline.bounding_box();
+    m.profile_region = column ? column->name : "die";
+    m.profile_width = box.width();
+    const geometry::Box whole = s.die.outline.bounding_box();
+    const geometry::Box strip{{box.min.x(), box.min.y()}, {box.max.x(), whole.max.y()}};
+    std::vector<double> row_y, dem_vertical, dem_mean, cfd_p, dem_phi, cfd_alpha;
+    for (int j = 0; j < grid.ny; ++j) {
+      Accumulator dv, dm, cp, phi, al;
+      for (int i = 0; i < grid.nx; ++i) {
+        const double a = cell_area_in(f, i, j, strip);
+        if (a <= 0.0) continue;
+        const size_t c = static_cast<size_t>(grid.index(i, j));
+        dv.add(f.dem_vertical_stress[c], a);
+        dm.add(f.dem_mean_stress[c], a);
+        phi.add(f.dem_solid_fraction[c], a);
+        if (std::isfinite(f.cfd_pressure[c])) cp.add(f.cfd_pressure[c], a);
+        if (std::isfinite(f.cfd_alpha[c])) al.add(f.cfd_alpha[c], a);
+      }
+      if (dv.weight <= 0.0) continue;
+      row_y.push_back(grid.origin.y() + (j + 0.5) * grid.spacing);
+      dem_vertical.push_back(dv.mean());
+      dem_mean.push_back(dm.mean());
+      cfd_p.push_back(cp.mean());
+      dem_phi.push_back(phi.mean());
+      cfd_alpha.push_back(al.mean());
+    }
+    // Each method's powder surface: the top of the highest row holding powder.
+    double dem_surface = -INFINITY, cfd_surface = -INFINITY;
+    for (size_t k = 0; k < row_y.size(); ++k) {
+      if (dem_present(dem_phi[k], s)) dem_surface = std::max(dem_surface, row_y[k] + 0.5 * grid.spacing);
+      if (cfd_present(cfd_alpha[k], phases)) cfd_surface = std::max(cfd_surface, row_y[k] + 0.5 * grid.spacing);
+    }
+    Accumulator bulk;
+    for (size_t k = 0; k < row_y.size(); ++k) {
+      if (dem_present(dem_phi[k], s)) bulk.add(dem_phi[k] * s.powder.density, 1.0);
+    }
+    m.bulk_density = bulk.mean();
+    std::vector<double> dem_depth, cfd_depth;
+    for (size_t k = 0; k < row_y.size(); ++k) {
+      dem_depth.push_back(std::isfinite(dem_surface) ? dem_surface - row_y[k] : 0.0);
+      cfd_depth.push_back(std::isfinite(cfd_surface) ? cfd_surface - row_y[k] : 0.0);
+    }
+    m.janssen_dem = fit_janssen(dem_depth, dem_vertical, m.bulk_density, m.profile_width);
+    m.janssen_cfd = fit_janssen(cfd_depth, cfd_p, phases.powder_density, m.profile_width);
+    for (size_t k = 0; k < row_y.size(); ++k) {
+      ProfileRow row;
+      row.y = row_y[k];
+      row.dem_depth = dem_depth[k];
+      row.cfd_depth = cfd_depth[k];
+      row.dem_vertical_stress = dem_vertical[k];
+      row.dem_mean_stress = dem_mean[k];
+      row.cfd_pressure = cfd_p[k];
+      row.hydrostatic = std::max(0.0, m.bulk_density * g * dem_depth[k]);
+      row.janssen_dem = janssen(dem_depth[k], m.janssen_dem.k_mu, m.bulk_density, m.profile_width);
+      row.janssen_cfd = janssen(cfd_depth[k], m.janssen_cfd.k_mu, phases.powder_density, m.profile_width);
+      m.profile.push_back(row);
+    }
+  }
+
+  // Density fluctuations: coefficient of variation of the DEM solid fraction
+  // over packed cells wholly inside the die, at growing cell sizes.
+  {
+    double r_max = 0.0;
+    for (double r : dem.particles.radius) r_max = std::max(r_max, r);
+    for (double factor : {1.0, 2.0, 4.0, 8.0, 16.0}) {
+      const double length = 2.0 * r_max * factor;
+      const auto coarse = geometry::UniformGrid::covering(s.die.outline.bounding_box(), length);
+      const auto inside = geometry::inside_fraction(s.die.outline, coarse);
+      const auto cg = dem::coarse_grain(coarse, dem.particles, {});
+      Accumulator phi;
+      int cells = 0;
+      for (size_t c = 0; c < inside.size(); ++c) {
+        if (inside[c] < 1.0 || !dem_present(cg.solid_fraction[c], s)) continue;
+        phi.add(cg.solid_fraction[c], 1.0);
+        ++cells;
+      }
+      if (cells < 2) break;
+      m.dem_fluctuations.push_back({length, cells, phi.mean(), phi.mean() > 0 ? phi.std() / phi.mean() : 0.0});
+    }
+    Accumulator alpha;
+    for (size_t c = 0; c < f.inside.size(); ++c) {
+      if (f.inside[c] >= 1.0 && std::isfinite(f.cfd_alpha[c]) && cfd_present(f.cfd_alpha[c], phases)) {
+        alpha.add(f.cfd_alpha[c], 1.0);
+      }
+    }
+    m.cfd_alpha_cv = alpha.mean() > 0 ? alpha.std() / alpha.mean() : 0.0;
+  }
+  return m;
+}
+
+}  // namespace diefill::compare

@@ -1,0 +1,131 @@
+#include "compare/openfoam_case.hpp"
+
+#include <fmt/format.h>
+#include <vtkCellData.h>
+#include <vtkDataArray.h>
+#include <vtkDoubleArray.h>
+#include <vtkDummyController.h>
+#include <vtkMultiBlockDataSet.h>
+#include <vtkNew.h>
+#include <vtkOpenFOAMReader.h>
+#include <vtkPOpenFOAMReader.h>
+#include <vtkUnstructuredGrid.h>
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+namespace diefill::compare {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// The first unstructured grid in the reader's output: the internal mesh.
+vtkUnstructuredGrid* internal_mesh(vtkDataObject* data) {
+  if (auto* grid = vtkUnstructuredGrid::SafeDownCast(data)) return grid;
+  auto* blocks = vtkMultiBlockDataSet::SafeDownCast(data);
+  if (!blocks) return nullptr;
+  for (unsigned b = 0; b < blocks->GetNumberOfBlocks(); ++b) {
+    if (auto* grid = internal_mesh(blocks->GetBlock(b))) return grid;
+  }
+  return nullptr;
+}
+
+bool has_time_folders(const fs::path& dir) {
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    const std::string name = entry.path().filename().string();
+    char* end = nullptr;
+    std::strtod(name.c_str(), &end);
+    if (entry.is_directory() && !name.empty() && *end == '\0') return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+CfdResult read_openfoam_case(const fs::path& case_dir, double time) {
+  if (!fs::is_directory(case_dir)) {
+    throw std::runtime_error(fmt::format("no CFD case at {}. Run `diefill cfd STUDY --model M` first.", case_dir.string()));
+  }
+  const bool decomposed = fs::is_directory(case_dir / "processor0");
+  const bool reconstructed = fs::exists(case_dir / "constant" / "polyMesh" / "points") ||
+                             fs::exists(case_dir / "constant" / "polyMesh" / "points.gz");
+  if (!reconstructed && !decomposed) {
+    throw std::runtime_error(fmt::format("{}: the case has no mesh (constant/polyMesh/points); its run did not get "
+                                         "past blockMesh.", case_dir.string()));
+  }
+  // A decomposed case that was reconstructed is read as the whole; otherwise the processor folders.
+  const bool read_decomposed = decomposed && !has_time_folders(case_dir);
+  const fs::path foam_file = case_dir / "case.foam";
+  if (!fs::exists(foam_file)) std::ofstream(foam_file).flush();  // the reader needs a file to open
+
+  vtkSmartPointer<vtkOpenFOAMReader> reader;
+  vtkNew<vtkDummyController> controller;
+  if (read_decomposed) {
+    // vtkPOpenFOAMReader reads processor* folders; without a controller it crashes.
+    auto parallel = vtkSmartPointer<vtkPOpenFOAMReader>::New();
+    parallel->SetController(controller);
+    parallel->SetCaseType(0);  // decomposed
+    reader = parallel;
+  } else {
+    reader = vtkSmartPointer<vtkOpenFOAMReader>::New();
+  }
+  reader->SetFileName(foam_file.c_str());
+  reader->SkipZeroTimeOff();
+  reader->CreateCellToPointOff();
+  reader->UpdateInformation();
+  reader->EnableAllCellArrays();
+
+  CfdResult result;
+  result.case_dir = case_dir;
+  result.decomposed = read_decomposed;
+  vtkDoubleArray* times = reader->GetTimeValues();
+  if (!times || times->GetNumberOfTuples() == 0) {
+    throw std::runtime_error(fmt::format("{}: the case has no written time folder to read.", case_dir.string()));
+  }
+  for (vtkIdType k = 0; k < times->GetNumberOfTuples(); ++k) result.times.push_back(times->GetValue(k));
+  double chosen = result.times.back();
+  if (time >= 0.0) {
+    double best = INFINITY;
+    for (double t : result.times) {
+      if (std::abs(t - time) < best) {
+        best = std::abs(t - time);
+        chosen = t;
+      }
+    }
+  }
+  reader->SetTimeValue(chosen);
+  reader->Update();
+  result.time = chosen;
+
+  vtkUnstructuredGrid* mesh = internal_mesh(reader->GetOutput());
+  if (!mesh || mesh->GetNumberOfCells() == 0) {
+    throw std::runtime_error(fmt::format("{}: VTK found no internal mesh at time {}.", case_dir.string(), chosen));
+  }
+  const vtkIdType n = mesh->GetNumberOfCells();
+  result.cells.resize(static_cast<size_t>(n));
+  for (vtkIdType c = 0; c < n; ++c) {
+    double b[6];
+    mesh->GetCellBounds(c, b);
+    result.cells[static_cast<size_t>(c)] = {{b[0], b[2]}, {b[1], b[3]}};
+  }
+  vtkCellData* data = mesh->GetCellData();
+  for (int a = 0; a < data->GetNumberOfArrays(); ++a) {
+    vtkDataArray* array = data->GetArray(a);
+    if (!array || !array->GetName()) continue;
+    const std::string name = array->GetName();
+    if (array->GetNumberOfComponents() == 1) {
+      auto& values = result.scalars[name];
+      values.resize(static_cast<size_t>(n));
+      for (vtkIdType c = 0; c < n; ++c) values[static_cast<size_t>(c)] = array->GetComponent(c, 0);
+    } else if (array->GetNumberOfComponents() == 3) {
+      auto& values = result.vectors[name];
+      values.resize(static_cast<size_t>(n));
+      for (vtkIdType c = 0; c < n; ++c) values[static_cast<size_t>(c)] = {array->GetComponent(c, 0), array->GetComponent(c, 1)};
+    }
+  }
+  return result;
+}
+
+}  // namespace diefill::compare

@@ -1,0 +1,30 @@
+#pragma once
+// Reading an OpenFOAM case's cell data through VTK's vtkOpenFOAMReader:
+// serial (reconstructed) or decomposed cases, a chosen time or the latest.
+
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "geometry/box.hpp"
+
+namespace diefill::compare {
+
+struct CfdResult {
+  std::filesystem::path case_dir;
+  double time = 0.0;
+  bool decomposed = false;
+  std::vector<geometry::Box> cells;  // each cell's x-y extent (2D, one cell thick)
+  std::map<std::string, std::vector<double>> scalars;      // per cell
+  std::map<std::string, std::vector<Eigen::Vector2d>> vectors;  // per cell, x-y components
+  std::vector<double> times;  // every time the case holds
+};
+
+// `time` < 0: the latest time. Throws std::runtime_error naming what is
+// missing: no case, no mesh, no written time, an unreadable field.
+CfdResult read_openfoam_case(const std::filesystem::path& case_dir, double time = -1.0);
+
+}  // namespace diefill::compare

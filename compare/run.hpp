@@ -1,0 +1,29 @@
+#pragma once
+// A whole comparison of one study and one CFD model: read both results, put
+// them on the common grid, compute the metrics, write the outputs.
+
+#include <filesystem>
+#include <string>
+
+#include "compare/metrics.hpp"
+#include "geometry/study.hpp"
+
+namespace diefill::compare {
+
+struct CompareOptions {
+  std::string model;                  // a CFD model of the study
+  double time = -1.0;                 // < 0: each method's final state
+  std::filesystem::path dem_dir;      // default out/STUDY/dem
+  std::filesystem::path cfd_case;     // default out/STUDY/cfd/MODEL
+  std::filesystem::path out_dir;      // default out/STUDY/compare/MODEL
+};
+
+struct CompareSummary {
+  Metrics metrics;
+  double dem_time = 0.0, cfd_time = 0.0;
+  std::filesystem::path out_dir;
+};
+
+CompareSummary run_compare(const Study& study, CompareOptions options);
+
+}  // namespace diefill::compare

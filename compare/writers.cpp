@@ -1,0 +1,144 @@
+#include "compare/writers.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkImageData.h>
+#include <vtkNew.h>
+#include <vtkXMLImageDataWriter.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "io/atomic_write.hpp"
+#include "io/hdf5.hpp"
+
+namespace diefill::compare {
+
+namespace {
+
+// JSON has no NaN: a value a method cannot give is null.
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json stats(const MethodStats& s) {
+  return {{"fill_fraction", number(s.fill_fraction)},
+          {"density_mean", number(s.density_mean)},
+          {"density_std", number(s.density_std)}};
+}
+
+nlohmann::json janssen(const JanssenFit& j) {
+  return {{"k_mu", number(j.k_mu)},
+          {"saturation_depth", number(j.saturation_depth)},
+          {"saturation_stress", number(j.saturation_stress)},
+          {"rms_residual", number(j.rms_residual)}};
+}
+
+void write_vti(const std::filesystem::path& path, const GridFields& f) {
+  vtkNew<vtkImageData> image;
+  // Points at cell corners, so that the data are cell data of the grid's cells.
+  image->SetDimensions(f.grid.nx + 1, f.grid.ny + 1, 1);
+  image->SetOrigin(f.grid.origin.x(), f.grid.origin.y(), 0.0);
+  image->SetSpacing(f.grid.spacing, f.grid.spacing, 1.0);
+  for (const auto& [name, values] : f.scalar_fields()) {
+    vtkNew<vtkDoubleArray> array;
+    array->SetName(name.c_str());
+    array->SetNumberOfValues(static_cast<vtkIdType>(values->size()));
+    for (size_t c = 0; c < values->size(); ++c) array->SetValue(static_cast<vtkIdType>(c), (*values)[c]);
+    image->GetCellData()->AddArray(array);
+  }
+  for (const auto& [name, values] : f.vector_fields()) {
+    vtkNew<vtkDoubleArray> array;
+    array->SetName(name.c_str());
+    array->SetNumberOfComponents(3);
+    for (const auto& v : *values) array->InsertNextTuple3(v.x(), v.y(), 0.0);
+    image->GetCellData()->AddArray(array);
+  }
+  const std::filesystem::path temporary = path.string() + ".tmp." + std::to_string(::getpid());
+  vtkNew<vtkXMLImageDataWriter> writer;
+  writer->SetFileName(temporary.c_str());
+  writer->SetInputData(image);
+  if (writer->Write() != 1) {
+    std::filesystem::remove(temporary);
+    throw std::runtime_error("cannot write " + path.string() + " (disk full or folder not writable?).");
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+}  // namespace
+
+nlohmann::json metrics_json(const Metrics& m, const Provenance& p, const GridFields& f) {
+  nlohmann::json regions = nlohmann::json::object();
+  for (const auto& r : m.regions) regions[r.name] = {{"dem", stats(r.dem)}, {"cfd", stats(r.cfd)}};
+  nlohmann::json fluctuations = nlohmann::json::array();
+  for (const auto& row : m.dem_fluctuations) {
+    fluctuations.push_back({{"length", row.length}, {"cells", row.cells}, {"mean", number(row.mean)}, {"cv", number(row.cv)}});
+  }
+  return {{"study", p.study_name},
+          {"model", p.model},
+          {"inputs", {{"dem_frame", p.dem_frame.string()}, {"dem_time", p.dem_time},
+                      {"cfd_case", p.cfd_case.string()}, {"cfd_time", p.cfd_time}}},
+          {"grid", {{"nx", f.grid.nx}, {"ny", f.grid.ny}, {"spacing", f.grid.spacing},
+                    {"origin", {f.grid.origin.x(), f.grid.origin.y()}}}},
+          {"regions", regions},
+          {"density_correlation", number(m.density_correlation)},
+          {"density_rms_difference", number(m.density_rms_difference)},
+          {"empty_share", {{"dem", number(m.dem_empty_share)}, {"cfd", number(m.cfd_empty_share)}}},
+          {"profile", {{"region", m.profile_region}, {"width", m.profile_width}, {"bulk_density", number(m.bulk_density)},
+                       {"janssen_dem", janssen(m.janssen_dem)}, {"janssen_cfd", janssen(m.janssen_cfd)}}},
+          {"dem_fluctuations", fluctuations},
+          {"cfd_alpha_cv", number(m.cfd_alpha_cv)}};
+}
+
+void write_compare_outputs(const std::filesystem::path& dir, const GridFields& f, const Metrics& m,
+                           const Provenance& p) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error("cannot create the output folder " + dir.string() + ": " + ec.message() + ".");
+  const nlohmann::json json = metrics_json(m, p, f);
+  io::write_file_atomically(dir / "metrics.json", json.dump(2) + "\n");
+
+  std::string csv = "y,dem_depth,cfd_depth,dem_vertical_stress,dem_mean_stress,cfd_pressure,hydrostatic,janssen_dem,janssen_cfd\n";
+  for (const auto& r : m.profile) {
+    csv += fmt::format("{},{},{},{},{},{},{},{},{}\n", r.y, r.dem_depth, r.cfd_depth, r.dem_vertical_stress,
+                       r.dem_mean_stress, r.cfd_pressure, r.hydrostatic, r.janssen_dem, r.janssen_cfd);
+  }
+  io::write_file_atomically(dir / "profiles.csv", csv);
+
+  const hsize_t ny = static_cast<hsize_t>(f.grid.ny), nx = static_cast<hsize_t>(f.grid.nx);
+  io::write_hdf5_atomically(dir / "compare.h5", [&](io::Hdf5File& h5) {
+    h5.set_attribute("/", "format", std::string("diefill-compare-1"));
+    h5.set_attribute("/", "study_name", p.study_name);
+    h5.set_attribute("/", "study_text", p.study_text);
+    h5.set_attribute("/", "model", p.model);
+    h5.set_attribute("/", "dem_frame", p.dem_frame.string());
+    h5.set_attribute("/", "dem_time", p.dem_time);
+    h5.set_attribute("/", "cfd_case", p.cfd_case.string());
+    h5.set_attribute("/", "cfd_time", p.cfd_time);
+    h5.set_attribute("/", "metrics", json.dump());
+    h5.set_attribute("grid", "spacing", f.grid.spacing);
+    h5.set_attribute("grid", "origin_x", f.grid.origin.x());
+    h5.set_attribute("grid", "origin_y", f.grid.origin.y());
+    h5.set_attribute("grid", "nx", int64_t{f.grid.nx});
+    h5.set_attribute("grid", "ny", int64_t{f.grid.ny});
+    // Fields as ny x nx arrays (row j = y index), x fastest as in the grid's index.
+    for (const auto& [name, values] : f.scalar_fields()) h5.write("fields/" + name, *values, {ny, nx});
+    for (const auto& [name, values] : f.vector_fields()) {
+      std::vector<double> flat;
+      for (const auto& v : *values) flat.insert(flat.end(), {v.x(), v.y()});
+      h5.write("fields/" + name, flat, {ny, nx, 2});
+    }
+    std::vector<double> profile;
+    for (const auto& r : m.profile) {
+      profile.insert(profile.end(), {r.y, r.dem_depth, r.cfd_depth, r.dem_vertical_stress, r.dem_mean_stress,
+                                     r.cfd_pressure, r.hydrostatic, r.janssen_dem, r.janssen_cfd});
+    }
+    h5.write("profiles", profile, {m.profile.size(), 9});
+    h5.set_attribute("profiles", "columns",
+                     std::string("y,dem_depth,cfd_depth,dem_vertical_stress,dem_mean_stress,cfd_pressure,hydrostatic,"
+                                 "janssen_dem,janssen_cfd"));
+  });
+  write_vti(dir / "compare.vti", f);
+}
+
+}  // namespace diefill::compare

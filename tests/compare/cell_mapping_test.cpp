@@ -1,0 +1,72 @@
+// Shows that the conservative mapping of CFD cells onto the compare grid maps
+// coinciding cells exactly, keeps a uniform field uniform, and preserves the
+// integral of any field on a grid that does not coincide with the mesh.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "compare/cell_mapping.hpp"
+
+namespace diefill::compare {
+namespace {
+
+using geometry::Box;
+using geometry::UniformGrid;
+
+// A rectilinear mesh of nx x ny cells over [0, w] x [0, h].
+std::vector<Box> mesh(int nx, int ny, double w, double h) {
+  std::vector<Box> cells;
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      cells.push_back({{i * w / nx, j * h / ny}, {(i + 1) * w / nx, (j + 1) * h / ny}});
+    }
+  }
+  return cells;
+}
+
+TEST(CellMapping, CoincidingCellsMapExactly) {
+  const auto cells = mesh(8, 5, 0.08, 0.05);
+  UniformGrid g;
+  g.spacing = 0.01;
+  g.nx = 8;
+  g.ny = 5;
+  std::vector<double> linear;
+  for (const Box& c : cells) linear.push_back(3.0 + 2.0 * c.centre().x() - 7.0 * c.centre().y());
+  const auto mapped = CellMapping(cells, g).apply(linear);
+  for (size_t k = 0; k < linear.size(); ++k) EXPECT_NEAR(mapped[k], linear[k], 1e-13) << k;
+}
+
+TEST(CellMapping, UniformFieldStaysUniformAndIntegralsArePreserved) {
+  const auto cells = mesh(13, 7, 0.13, 0.07);
+  const UniformGrid g = UniformGrid::covering({{0, 0}, {0.13, 0.07}}, 0.0173);  // unrelated spacing
+  const CellMapping mapping(cells, g);
+  const auto uniform = mapping.apply(std::vector<double>(cells.size(), 2.5));
+  for (double v : uniform) EXPECT_NEAR(v, 2.5, 1e-12);
+  std::vector<double> field;
+  double mesh_integral = 0.0;
+  for (const Box& c : cells) {
+    field.push_back(std::sin(40 * c.centre().x()) + c.centre().y() * 10);
+    mesh_integral += field.back() * c.area();
+  }
+  const auto mapped = mapping.apply(field);
+  double grid_integral = 0.0;
+  for (size_t k = 0; k < mapped.size(); ++k) {
+    if (std::isfinite(mapped[k])) grid_integral += mapped[k] * mapping.covered_area()[k];
+  }
+  EXPECT_NEAR(grid_integral, mesh_integral, 1e-12 * std::abs(mesh_integral));  // conservative: exact up to round-off
+}
+
+TEST(CellMapping, CellsWithoutMeshAreNaN) {
+  const auto cells = mesh(2, 2, 0.02, 0.02);
+  UniformGrid g;
+  g.spacing = 0.01;
+  g.nx = 3;  // a column past the mesh
+  g.ny = 2;
+  const auto mapped = CellMapping(cells, g).apply({1, 2, 3, 4});
+  EXPECT_TRUE(std::isnan(mapped[static_cast<size_t>(g.index(2, 0))]));
+  EXPECT_EQ(mapped[static_cast<size_t>(g.index(1, 1))], 4.0);
+}
+
+}  // namespace
+}  // namespace diefill::compare

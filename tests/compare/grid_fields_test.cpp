@@ -1,0 +1,174 @@
+// Shows that the DEM side of the comparison gives known answers from a frame
+// file: a hexagonal packing's solid fraction in the die's cells, a cell half
+// outside the die counted by half (its fraction is per area of die), and the
+// solid fraction field integrating to the particles' total area.
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <numbers>
+
+#include "compare/dem_frame.hpp"
+#include "compare/grid_fields.hpp"
+#include "geometry/study_file.hpp"
+#include "io/hdf5.hpp"
+
+namespace diefill::compare {
+namespace {
+
+namespace fs = std::filesystem;
+constexpr double pi = std::numbers::pi;
+const double hex_fraction = pi / (2.0 * std::sqrt(3.0));
+
+// A 0.2 x 0.1 box die with a 0.05 m grid offset by half a cell (see the test).
+const char* kStudy = R"(
+[die]
+outline = [[0, 0], [0.2, 0], [0.2, 0.1], [0, 0.1], [0, 0]]
+open_edges = [2]
+[powder]
+density = 7800.0
+radius_min = 0.001
+radius_max = 0.001
+[powder.fill]
+region = { min = [0, 0], max = [0.2, 0.1] }
+count = 10
+[dem]
+end = { time = 1.0 }
+[cfd]
+cell_size = 0.02
+[compare]
+spacing = 0.02
+)";
+
+// Writes a frame of equal touching disks of radius R on a triangular lattice filling the box.
+fs::path write_hexagonal_frame(double R, double* total_area) {
+  const fs::path dir = fs::temp_directory_path() / ("diefill_compare_" + std::to_string(::getpid())) / "dem";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "frames");
+  std::vector<double> position, zeros, radius, mass;
+  std::vector<int64_t> ids;
+  *total_area = 0.0;
+  const double dy = std::sqrt(3.0) * R;
+  for (int row = 0; R + row * dy <= 0.1 - R; ++row) {
+    for (double x = R + (row % 2) * R; x <= 0.2 - R; x += 2 * R) {
+      ids.push_back(static_cast<int64_t>(ids.size()));
+      position.insert(position.end(), {x, R + row * dy});
+      zeros.insert(zeros.end(), {0.0, 0.0});
+      radius.push_back(R);
+      mass.push_back(7800 * pi * R * R);
+      *total_area += pi * R * R;
+    }
+  }
+  const size_t n = ids.size();
+  io::write_hdf5_atomically(dir / "frames" / "frame_000000.h5", [&](io::Hdf5File& f) {
+    f.set_attribute("/", "dimension", int64_t{2});
+    f.set_attribute("/", "frame", int64_t{0});
+    f.set_attribute("/", "time", 0.5);
+    f.set_attribute("/", "cycle", int64_t{100});
+    f.write("particles/id", ids);
+    f.write("particles/position", position, {n, 2});
+    f.write("particles/velocity", zeros, {n, 2});
+    f.write("particles/spin", std::vector<double>(n, 0.0));
+    f.write("particles/radius", radius);
+    f.write("particles/mass", mass);
+    f.write("contacts/kind", std::vector<int64_t>{});
+    f.write("contacts/id_i", std::vector<int64_t>{});
+    f.write("contacts/id_j", std::vector<int64_t>{});
+    f.write("contacts/point", std::vector<double>{}, {0, 2});
+    f.write("contacts/normal", std::vector<double>{}, {0, 2});
+    f.write("contacts/normal_force", std::vector<double>{});
+    f.write("contacts/shear_force", std::vector<double>{}, {0, 2});
+  });
+  return dir;
+}
+
+// A CFD result of one cell per grid cell over the die, powder everywhere.
+CfdResult uniform_cfd(const geometry::UniformGrid& g, const Study& s) {
+  CfdResult cfd;
+  for (int j = 0; j < g.ny; ++j) {
+    for (int i = 0; i < g.nx; ++i) {
+      const geometry::Box b = g.cell(i, j);
+      if (s.die.outline.area_inside(b) > 0) cfd.cells.push_back(b);
+    }
+  }
+  cfd.scalars["alpha.powder"] = std::vector<double>(cfd.cells.size(), 1.0);
+  cfd.scalars["p"] = std::vector<double>(cfd.cells.size(), 0.0);
+  return cfd;
+}
+
+TEST(CompareGridFields, HexagonalFrameGivesTheLatticeFractionAndItsArea) {
+  const Study study = parse_study(kStudy, "hex.toml");
+  double total_area = 0.0;
+  const DemFrame frame = read_dem_frame(write_hexagonal_frame(0.001, &total_area));
+  EXPECT_EQ(frame.time, 0.5);
+  const auto grid = geometry::UniformGrid::covering(study.die.outline.bounding_box(), study.compare_spacing());
+  const CfdPhases phases{"alpha.powder", 6474.0, 1.2, 1.0};
+  const GridFields f = build_grid_fields(study, frame, uniform_cfd(grid, study), phases);
+
+  double integral = 0.0;
+  for (size_t c = 0; c < f.inside.size(); ++c) {
+    if (f.inside[c] > 0) integral += f.dem_solid_fraction[c] * f.inside[c] * f.grid.cell_area();
+  }
+  EXPECT_NEAR(integral, total_area, 1e-10 * total_area);
+  // Interior cells (away from the walls' half-row gaps): the lattice fraction,
+  // up to the partial lattice period a 20 mm cell holds (R = 1 mm).
+  for (int j = 1; j < f.grid.ny - 1; ++j) {
+    for (int i = 1; i < f.grid.nx - 1; ++i) {
+      EXPECT_NEAR(f.dem_solid_fraction[static_cast<size_t>(f.grid.index(i, j))], hex_fraction, 0.03) << i << "," << j;
+    }
+  }
+  EXPECT_NEAR(f.dem_bulk_density[static_cast<size_t>(f.grid.index(3, 2))], hex_fraction * 7800, 0.03 * 7800);
+}
+
+TEST(CompareGridFields, CellHalfOutsideTheDieCountsByHalf) {
+  // The same die on a grid whose cells straddle x = 0.2 by half (spacing 0.02, width 0.21 -> 11 columns).
+  const Study study = parse_study(std::string(kStudy) + "", "hex.toml",
+                                  {Override::parse("compare.spacing=0.04")});
+  double total_area = 0.0;
+  const DemFrame frame = read_dem_frame(write_hexagonal_frame(0.001, &total_area));
+  geometry::UniformGrid grid = geometry::UniformGrid::covering(study.die.outline.bounding_box(), 0.04);
+  // 0.2 / 0.04 = 5 columns: the grid's last column lies inside; cover 0.22 instead to cut one by half.
+  const GridFields f = build_grid_fields(study, frame, uniform_cfd(grid, study), {"alpha.powder", 6474.0, 1.2, 1.0});
+  // The mask of a half-outside cell is 0.5 (geometry's test shows it); here the die's 0.1 m height
+  // on 0.04 m cells leaves the top row half outside (0.08 to 0.12).
+  const size_t top = static_cast<size_t>(f.grid.index(2, f.grid.ny - 1));
+  EXPECT_DOUBLE_EQ(f.inside[top], 0.5);
+  // Its solid fraction is per area of die: that of the packing in its inside
+  // half, not half of it. Count it independently by sampling the inside half.
+  const geometry::Box cell = f.grid.cell(2, f.grid.ny - 1);
+  const geometry::Box inside_half{cell.min, {cell.max.x(), 0.1}};
+  std::vector<Eigen::Vector2d> near;
+  for (const auto& x : frame.particles.position) {
+    if (x.x() > cell.min.x() - 0.001 && x.x() < cell.max.x() + 0.001 && x.y() > cell.min.y() - 0.001) near.push_back(x);
+  }
+  long hits = 0, samples = 0;
+  for (int a = 0; a < 800; ++a) {
+    for (int b = 0; b < 400; ++b, ++samples) {
+      const Eigen::Vector2d x = inside_half.min + Eigen::Vector2d((a + 0.5) / 800 * inside_half.width(),
+                                                                  (b + 0.5) / 400 * inside_half.height());
+      for (const auto& centre : near) {
+        if ((centre - x).squaredNorm() <= 1e-6) {
+          ++hits;
+          break;
+        }
+      }
+    }
+  }
+  EXPECT_NEAR(f.dem_solid_fraction[top], double(hits) / samples, 5e-3);
+  EXPECT_GT(f.dem_solid_fraction[top], 0.8);  // counted over the whole cell it would be under 0.46
+  EXPECT_NEAR(f.cfd_alpha[top], 1.0, 1e-12);
+}
+
+TEST(CompareGridFields, MissingDemResultIsNamed) {
+  try {
+    read_dem_frame("/nonexistent/dem");
+    FAIL();
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("no DEM result in /nonexistent/dem"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace diefill::compare
