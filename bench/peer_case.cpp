@@ -5,10 +5,12 @@
 // LAMMPS's "Loop time") and prints the throughput. For Model 1 it also prints
 // the settled packing fraction computed as the peers' analyze.py does.
 //
-//   bench_peer_case CASE DATAFILE [--steps N] [--dump FILE] [--sort] [--zeta Z]
+//   bench_peer_case CASE DATAFILE [--steps N] [--threads T] [--dump FILE] [--sort] [--zeta Z]
 //     CASE       model1_2d | model2_2d
 //     DATAFILE   data/<CASE>.data from the peers' gen_data.py (2D: id type diameter density x y z)
 //     --steps N  steps to run (default: the peer's, 150000 / 30000)
+//     --threads T  solver threads (OpenMP, default 1; the result is bit-identical for any T,
+//                see the "state hash" line)
 //     --dump F   write the final particles as a LAMMPS-style dump (ITEM: ATOMS id radius x y),
 //                readable by the peers' analyze.py
 //     --sort     reorder the particles spatially before the run (diagnostic; LAMMPS sorts
@@ -198,6 +200,20 @@ Packing packing(const std::vector<double>& radius, const std::vector<double>& px
   return {h, phi_bulk, tot > 0 ? static_cast<double>(hit) / static_cast<double>(tot) : 0.0};
 }
 
+// FNV-1a over the bytes of the final positions, velocities and spins: equal
+// hashes for runs that are bit-identical (any thread count).
+std::uint64_t state_hash(const dem::Particles<2>& p) {
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const void* data, std::size_t bytes) {
+    const auto* c = static_cast<const unsigned char*>(data);
+    for (std::size_t k = 0; k < bytes; ++k) h = (h ^ c[k]) * 1099511628211ull;
+  };
+  mix(p.position.data(), p.position.size() * sizeof(p.position[0]));
+  mix(p.velocity.data(), p.velocity.size() * sizeof(p.velocity[0]));
+  mix(p.spin.data(), p.spin.size() * sizeof(p.spin[0]));
+  return h;
+}
+
 // Spatial order (rows of cells 2 r_max high, x within a row), for --sort.
 std::vector<std::size_t> spatial_order(const DataFile& data) {
   const double cell = 2.0 * *std::max_element(data.radius.begin(), data.radius.end());
@@ -227,7 +243,7 @@ void write_dump(const std::string& file, const dem::Simulation<2>& simulation, d
 }
 
 int usage(const char* program) {
-  fmt::print(stderr, "usage: {} model1_2d|model2_2d DATAFILE [--steps N] [--dump FILE] [--sort] [--zeta Z]\n", program);
+  fmt::print(stderr, "usage: {} model1_2d|model2_2d DATAFILE [--steps N] [--threads T] [--dump FILE] [--sort] [--zeta Z]\n", program);
   return 1;
 }
 
@@ -248,6 +264,7 @@ int main(int argc, char** argv) {
   long steps = pc->steps;
   std::string dump_file;
   bool sort = false;
+  int threads = 1;
   double zeta = dem::damping_ratio_from_restitution(0.5);
   for (int a = 3; a < argc; ++a) {
     const std::string_view arg = argv[a];
@@ -256,6 +273,13 @@ int main(int argc, char** argv) {
       steps = std::strtol(argv[++a], &end, 10);
       if (*end != '\0' || steps <= 0) {
         fmt::print(stderr, "--steps wants a positive integer\n");
+        return 1;
+      }
+    } else if (arg == "--threads" && a + 1 < argc) {
+      char* end = nullptr;
+      threads = static_cast<int>(std::strtol(argv[++a], &end, 10));
+      if (*end != '\0' || threads <= 0) {
+        fmt::print(stderr, "--threads wants a positive integer\n");
         return 1;
       }
     } else if (arg == "--dump" && a + 1 < argc) {
@@ -320,6 +344,7 @@ int main(int argc, char** argv) {
   settings.end.cycles = steps;
   settings.end.time = 0.0;
   settings.end.equilibrium = false;
+  settings.threads = threads;
 
   const std::size_t n = particles.size();
   fmt::print("DieFill peer case {}: {} discs from {}{}, box x 0..{} m, floor y = 0, open top\n", pc->name, n, data_file,
@@ -345,12 +370,13 @@ int main(int argc, char** argv) {
   std::size_t pair_contacts = 0, wall_contacts = 0;
   for (const auto& c : simulation->contacts()) (c.wall ? wall_contacts : pair_contacts) += 1;
   const double rate = static_cast<double>(n) * static_cast<double>(simulation->cycle()) / seconds;
-  fmt::print("Loop time of {:.6g} on 1 procs for {} steps with {} atoms\n", seconds, simulation->cycle(), n);
+  fmt::print("Loop time of {:.6g} on {} procs for {} steps with {} atoms\n", seconds, threads, simulation->cycle(), n);
   fmt::print("N: {}\nsteps: {}\nsimulated time: {:.6g} s\nloop seconds: {:.4f}\nparticle-steps/s: {:.4g}\n", n,
              simulation->cycle(), simulation->time(), seconds, rate);
   fmt::print("contacts at the end: {} ({} particle-particle, {} particle-wall)\n", pair_contacts + wall_contacts,
              pair_contacts, wall_contacts);
   fmt::print("kinetic energy at the end: {:.6g} J (translational + rotational)\n", simulation->kinetic_energy());
+  fmt::print("state hash: {:016x}\n", state_hash(simulation->particles()));
 
   const auto& p = simulation->particles();
   if (pc->packing) {

@@ -26,21 +26,19 @@ Command add_dem_command(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("dem", "Run the DEM solver on a study: frames, ParaView files, checkpoints");
   options->study.add_to(*sub);
   sub->add_option("--out", options->out, "Output folder (default: out/STUDY/dem)");
-  sub->add_option("--threads", options->threads, "Threads (the 2D solver runs on one for now)")
+  sub->add_option("--threads", options->threads,
+                  "Threads for the solver (OpenMP); the result is bit-identical for any count")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_flag("--resume", options->resume, "Go on from the last checkpoint of a killed or interrupted run");
   sub->add_flag("--quiet", options->quiet, "No progress line");
   return {sub, [options] {
             const Study study = options->study.load();
-            if (options->threads > 1) {
-              fmt::print(stderr, "diefill: note: the 2D solver runs on one thread for now; --threads {} is ignored.\n",
-                         options->threads);
-            }
             dem::RunOptions run;
             run.out_dir = options->out.empty() ? std::filesystem::path("out") / study.name / "dem" : std::filesystem::path(options->out);
             run.resume = options->resume;
             run.quiet = options->quiet;
+            run.threads = options->threads;
             const dem::RunSummary s = dem::run_study(study, run);
             if (s.interrupted) {
               fmt::print("Interrupted at cycle {} (t = {:.4g} s); checkpoint written. Go on with: diefill dem {} --resume\n",

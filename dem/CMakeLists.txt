@@ -11,9 +11,10 @@ add_library(diefill_dem
 )
 add_library(diefill::dem ALIAS diefill_dem)
 target_include_directories(diefill_dem PUBLIC ${PROJECT_SOURCE_DIR})
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 target_link_libraries(diefill_dem
   PUBLIC diefill::geometry Eigen3::Eigen
-  PRIVATE fmt::fmt diefill_warnings)
+  PRIVATE fmt::fmt diefill_warnings OpenMP::OpenMP_CXX)
 # sqrt without the errno branch: the contact loop takes one per contact.
 target_compile_options(diefill_dem PRIVATE -fno-math-errno)
 

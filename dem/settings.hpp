@@ -16,6 +16,7 @@ struct SimulationSettings {
   ContactLaw wall_law;      // particle-wall: kn_wall, ks_wall, wall_friction
   double local_damping = 0.0;  // PFC local damping alpha; 0: none
   double skin = 0.0;           // Verlet skin, m (> 0)
+  int threads = 1;             // OpenMP threads for the step; any count gives bit-identical results
   DemTimeStep time_step;       // fixed phase, then safety * critical step
   DemEnd end;                  // cycles, time, equilibrium
 };

@@ -87,7 +87,7 @@ void Simulation<dim>::derive_particle_constants() {
   inverse_mass_.resize(n);
   inverse_inertia_.resize(n);
   free_step_ratio_.resize(n);
-  stiffness_.assign(n, Eigen::Array2d::Zero());
+  unbalanced_.assign(n, 0.0);
   const double k_max = std::max(settings_.particle_law.max_stiffness(), settings_.wall_law.max_stiffness());
   const double ks_max = std::max(settings_.particle_law.shear.ks, settings_.wall_law.shear.ks);
   double mgr = 0.0;
@@ -153,31 +153,69 @@ void Simulation<dim>::rebuild_neighbours() {
     }
   }
 
+  build_gather_index();
   position_at_build_ = x;
   wall_offset_since_build_.assign(walls_.size(), Vec::Zero());
   rebuild_due_ = false;
 }
 
+// For every particle: the pairs in which it is j (ascending i), the pairs in
+// which it is i (a range of the (i, j)-ordered list) and its wall contacts (a
+// range of the (particle, wall)-ordered list).
+template <int dim>
+void Simulation<dim>::build_gather_index() {
+  const std::size_t n = particles_.size();
+  pair_results_.resize(pairs_.size());
+  as_i_start_.assign(n + 1, 0);
+  as_j_start_.assign(n + 1, 0);
+  wall_start_.assign(n + 1, 0);
+  for (const auto& c : pairs_) {
+    ++as_i_start_[static_cast<std::size_t>(c.i) + 1];
+    ++as_j_start_[static_cast<std::size_t>(c.j) + 1];
+  }
+  for (const auto& c : wall_contacts_) ++wall_start_[static_cast<std::size_t>(c.particle) + 1];
+  for (std::size_t p = 0; p < n; ++p) {
+    as_i_start_[p + 1] += as_i_start_[p];
+    as_j_start_[p + 1] += as_j_start_[p];
+    wall_start_[p + 1] += wall_start_[p];
+  }
+  pairs_as_j_.resize(pairs_.size());
+  gather_cursor_.assign(as_j_start_.begin(), as_j_start_.end() - 1);
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    pairs_as_j_[static_cast<std::size_t>(gather_cursor_[static_cast<std::size_t>(pairs_[k].j)]++)] =
+        static_cast<std::int32_t>(k);
+  }
+}
+
 // ---------------------------------------------------------------------------
-// Contact forces
+// Contact forces and integration
+//
+// Two passes, both parallel when threads > 1, and bit-identical for any
+// thread count and schedule:
+//   1. over the pair list: each pair's force and the torques on its two
+//      particles, written into that pair's own slots (no shared writes);
+//   2. over the particles: each particle gathers its pair forces in a fixed
+//      order (pairs (k, p) by ascending k, then pairs (p, k) by ascending k:
+//      the order in which the serial loop over the (i, j)-ordered list used to
+//      add them), then its wall contacts by wall, then integrates.
+// Reductions are a minimum and an "or" (independent of order); the unbalanced
+// force sum for the equilibrium check is taken serially from per-particle values.
 
 template <int dim>
-void Simulation<dim>::compute_contact_forces() {
+void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end) {
   using D = Dimension<dim>;
   const Vec* x = particles_.position.data();
   const Vec* v = particles_.velocity.data();
   const Spin* w = particles_.spin.data();
   const double* radius = particles_.radius.data();
   const double* mass = particles_.mass.data();
-  Vec* force = particles_.force.data();
-  Spin* torque = particles_.torque.data();
-  Eigen::Array2d* stiffness = stiffness_.data();
   const double dt = dt_;
-
-  const ContactLaw law = settings_.particle_law;
+  const ContactLaw& law = settings_.particle_law;
   const bool needs_mass = law.dashpot.damping_ratio > 0.0;
-  const Eigen::Array2d pair_stiffness(law.max_stiffness(), law.shear.ks);
-  for (PairContact<dim>& c : pairs_) {
+  PairContact<dim>* pairs = pairs_.data();
+  PairResult* results = pair_results_.data();
+  for (std::size_t k = begin; k < end; ++k) {
+    PairContact<dim>& c = pairs[k];
     const Vec d = x[c.j] - x[c.i];
     const double d2 = d.squaredNorm();
     const double reach = radius[c.i] + radius[c.j];
@@ -201,72 +239,87 @@ void Simulation<dim>::compute_contact_forces() {
     const ContactForce<dim> out = evaluate(law, s);
     c.normal_force = out.normal_force;
     c.shear = out.shear_force;
-    const Vec f = out.shear_force - out.normal_force * n;
-    force[c.i] += f;
-    force[c.j] -= f;
-    torque[c.i] += D::moment(bi * n, out.shear_force);
-    torque[c.j] += D::moment(bj * n, out.shear_force);
-    stiffness[c.i] += pair_stiffness;
-    stiffness[c.j] += pair_stiffness;
-  }
-
-  const ContactLaw wall_law = settings_.wall_law;
-  const Eigen::Array2d wall_stiffness(wall_law.max_stiffness(), wall_law.shear.ks);
-  for (WallContact<dim>& c : wall_contacts_) {
-    const Wall<dim>& wall = walls_[static_cast<std::size_t>(c.wall)];
-    const std::int32_t p = c.particle;
-    const auto near = wall_proximity(wall, walls_, x[p]);
-    if (!near.found || near.distance >= radius[p]) {
-      c.normal_force = open_contact;
-      c.shear.setZero();
-      continue;
-    }
-    const Vec n = -near.normal;  // from the particle toward the wall
-    const double overlap = radius[p] - near.distance;
-    const double b = radius[p] - 0.5 * overlap;
-    ContactState<dim> s;
-    s.overlap = overlap;
-    s.normal = n;
-    s.relative_velocity = v[p] + D::spin_cross(w[p], b * n) - wall.velocity;
-    s.effective_mass = mass[p];
-    s.dt = dt;
-    s.shear_force = c.shear;
-    const ContactForce<dim> out = evaluate(wall_law, s);
-    c.normal_force = out.normal_force;
-    c.shear = out.shear_force;
-    force[p] += out.shear_force - out.normal_force * n;
-    torque[p] += D::moment(b * n, out.shear_force);
-    stiffness[p] += wall_stiffness;
+    PairResult& r = results[k];
+    r.force = out.shear_force - out.normal_force * n;
+    r.torque_i = D::moment(bi * n, out.shear_force);
+    r.torque_j = D::moment(bj * n, out.shear_force);
   }
 }
 
-// ---------------------------------------------------------------------------
-// Integration
-
 template <int dim>
-typename Simulation<dim>::StepMeasures Simulation<dim>::integrate(bool measure) {
+void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, bool measure, StepMeasures& m,
+                                           bool& moved_far) {
   using D = Dimension<dim>;
-  StepMeasures m;
-  const std::size_t n = particles_.size();
   Vec* x = particles_.position.data();
   Vec* v = particles_.velocity.data();
   Spin* w = particles_.spin.data();
-  Vec* force = particles_.force.data();
-  Spin* torque = particles_.torque.data();
+  const double* radius = particles_.radius.data();
   const double* mass = particles_.mass.data();
   const double* inertia = particles_.inertia.data();
   const Vec* x_build = position_at_build_.data();
-  Eigen::Array2d* stiffness = stiffness_.data();
+  const PairContact<dim>* pairs = pairs_.data();
+  const PairResult* results = pair_results_.data();
+  const std::int32_t* pairs_as_j = pairs_as_j_.data();
+  const std::int32_t* as_j_start = as_j_start_.data();
+  const std::int32_t* as_i_start = as_i_start_.data();
+  const std::int32_t* wall_start = wall_start_.data();
+  WallContact<dim>* wall_contacts = wall_contacts_.data();
   const Vec g = settings_.gravity;
   const double alpha = settings_.local_damping;
   const double dt = dt_;
   const double half_skin2 = 0.25 * settings_.skin * settings_.skin;
-  bool moved_far = false;
+  const ContactLaw& law = settings_.particle_law;
+  const ContactLaw& wall_law = settings_.wall_law;
+  const Eigen::Array2d pair_stiffness(law.max_stiffness(), law.shear.ks);
+  const Eigen::Array2d wall_stiffness(wall_law.max_stiffness(), wall_law.shear.ks);
 
-  for (std::size_t p = 0; p < n; ++p) {
-    Vec f = force[p] + mass[p] * g;  // the unbalanced force
-    Spin t = torque[p];
-    if (measure) m.unbalanced_sum += f.norm();
+  for (std::size_t p = begin; p < end; ++p) {
+    Vec force = Vec::Zero();
+    Spin torque = D::zero_spin();
+    Eigen::Array2d k = Eigen::Array2d::Zero();
+    for (std::int32_t a = as_j_start[p]; a < as_j_start[p + 1]; ++a) {
+      const std::int32_t c = pairs_as_j[a];
+      if (pairs[c].normal_force < 0.0) continue;
+      force -= results[c].force;
+      torque += results[c].torque_j;
+      k += pair_stiffness;
+    }
+    for (std::int32_t c = as_i_start[p]; c < as_i_start[p + 1]; ++c) {
+      if (pairs[c].normal_force < 0.0) continue;
+      force += results[c].force;
+      torque += results[c].torque_i;
+      k += pair_stiffness;
+    }
+    for (std::int32_t a = wall_start[p]; a < wall_start[p + 1]; ++a) {
+      WallContact<dim>& c = wall_contacts[a];
+      const Wall<dim>& wall = walls_[static_cast<std::size_t>(c.wall)];
+      const auto near = wall_proximity(wall, walls_, x[p]);
+      if (!near.found || near.distance >= radius[p]) {
+        c.normal_force = open_contact;
+        c.shear.setZero();
+        continue;
+      }
+      const Vec n = -near.normal;  // from the particle toward the wall
+      const double overlap = radius[p] - near.distance;
+      const double b = radius[p] - 0.5 * overlap;
+      ContactState<dim> s;
+      s.overlap = overlap;
+      s.normal = n;
+      s.relative_velocity = v[p] + D::spin_cross(w[p], b * n) - wall.velocity;
+      s.effective_mass = mass[p];
+      s.dt = dt;
+      s.shear_force = c.shear;
+      const ContactForce<dim> out = evaluate(wall_law, s);
+      c.normal_force = out.normal_force;
+      c.shear = out.shear_force;
+      force += out.shear_force - out.normal_force * n;
+      torque += D::moment(b * n, out.shear_force);
+      k += wall_stiffness;
+    }
+
+    Vec f = force + mass[p] * g;  // the unbalanced force
+    Spin t = torque;
+    if (measure) unbalanced_[p] = f.norm();
     if (alpha > 0.0) {
       f += local_damping_vector(f, v[p], alpha);
       t += D::local_damping(t, w[p], alpha);
@@ -274,21 +327,18 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::integrate(bool measure) 
     v[p] += (inverse_mass_[p] * dt) * f;
     w[p] += (inverse_inertia_[p] * dt) * t;
     x[p] += dt * v[p];
-    force[p].setZero();
-    torque[p] = D::zero_spin();
 
     // Not "> limit": a NaN position must count as moved far.
     moved_far |= !((x[p] - x_build[p]).squaredNorm() <= half_skin2);
 
     // Critical step of this particle with its current contacts, squared.
-    const Eigen::Array2d k = stiffness[p];
     if (k[0] > 0.0) {
       double ratio = mass[p] / k[0];
       if (k[1] > 0.0) {
-        const double r = particles_.radius[p];
+        const double r = radius[p];
         ratio = std::min(ratio, inertia[p] / (k[1] * r * r));
       }
-      if (ratio < m.min_contact_ratio) {
+      if (ratio < m.min_contact_ratio) {  // ties: the lowest index, as the particles are visited in order
         m.min_contact_ratio = ratio;
         m.critical_particle = static_cast<std::int32_t>(p);
       }
@@ -296,7 +346,54 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::integrate(bool measure) 
     } else {
       m.min_ratio = std::min(m.min_ratio, free_step_ratio_[p]);
     }
-    stiffness[p] = Eigen::Array2d::Zero();
+  }
+}
+
+template <int dim>
+typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(bool measure) {
+  StepMeasures m;
+  bool moved_far = false;
+  const std::size_t n = particles_.size();
+  const std::size_t pair_count = pairs_.size();
+  const int threads = settings_.threads;
+  if (threads <= 1) {
+    compute_pair_forces(0, pair_count);
+    gather_and_integrate(0, n, measure, m, moved_far);
+  } else {
+    // Blocks of fixed size, handed out in any order: every block's result is
+    // the same whichever thread takes it.
+    constexpr std::size_t pair_block = 1024, particle_block = 256;
+    const auto pair_blocks = static_cast<std::int64_t>((pair_count + pair_block - 1) / pair_block);
+    const auto particle_blocks = static_cast<std::int64_t>((n + particle_block - 1) / particle_block);
+#pragma omp parallel num_threads(threads)
+    {
+#pragma omp for schedule(dynamic, 1)
+      for (std::int64_t b = 0; b < pair_blocks; ++b) {
+        const auto first = static_cast<std::size_t>(b) * pair_block;
+        compute_pair_forces(first, std::min(pair_count, first + pair_block));
+      }
+      StepMeasures local;
+      bool local_moved = false;
+#pragma omp for schedule(dynamic, 1) nowait
+      for (std::int64_t b = 0; b < particle_blocks; ++b) {
+        const auto first = static_cast<std::size_t>(b) * particle_block;
+        gather_and_integrate(first, std::min(n, first + particle_block), measure, local, local_moved);
+      }
+#pragma omp critical(diefill_dem_step_measures)
+      {
+        moved_far = moved_far || local_moved;
+        m.min_ratio = std::min(m.min_ratio, local.min_ratio);
+        if (local.min_contact_ratio < m.min_contact_ratio ||
+            (local.min_contact_ratio == m.min_contact_ratio && local.critical_particle >= 0 &&
+             local.critical_particle < m.critical_particle)) {
+          m.min_contact_ratio = local.min_contact_ratio;
+          m.critical_particle = local.critical_particle;
+        }
+      }
+    }
+  }
+  if (measure) {
+    for (std::size_t p = 0; p < n; ++p) m.unbalanced_sum += unbalanced_[p];  // fixed order
   }
   moved_far_ = moved_far;
   return m;
@@ -308,11 +405,10 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::integrate(bool measure) 
 template <int dim>
 void Simulation<dim>::step() {
   if (rebuild_due_) rebuild_neighbours();
-  compute_contact_forces();
 
   const bool after_fixed_phase = cycle_ >= settings_.time_step.fixed_cycles;
   const bool measure = settings_.end.equilibrium && after_fixed_phase && cycle_ % equilibrium_check_interval == 0;
-  const StepMeasures m = integrate(measure);
+  const StepMeasures m = forces_and_integrate(measure);
 
   const long this_cycle = cycle_;
   if (!after_fixed_phase && m.critical_particle >= 0) {
@@ -534,6 +630,12 @@ double Simulation<dim>::critical_time_step() const {
     min_ratio = std::min(min_ratio, ratio);
   }
   return std::sqrt(min_ratio);
+}
+
+template <int dim>
+void Simulation<dim>::set_threads(int threads) {
+  if (threads < 1) throw std::runtime_error("the thread count must be at least 1.");
+  settings_.threads = threads;
 }
 
 template <int dim>

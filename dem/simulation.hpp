@@ -77,6 +77,8 @@ class Simulation {
   // particle without contacts counts with one contact of the stiffest law.
   double critical_time_step() const;
   void set_wall_velocity(std::size_t wall, const Vec& velocity);
+  // Threads for the step (>= 1). Results do not depend on it, bit for bit.
+  void set_threads(int threads);
 
   // The state to resume from. Taking a snapshot makes this simulation rebuild
   // its neighbour lists at the next cycle, exactly as restore() does, so a run
@@ -90,9 +92,11 @@ class Simulation {
   void validate() const;
   void derive_particle_constants();
   void rebuild_neighbours();
-  void compute_contact_forces();
+  void build_gather_index();
   struct StepMeasures;
-  StepMeasures integrate(bool measure);
+  void compute_pair_forces(std::size_t begin, std::size_t end);
+  void gather_and_integrate(std::size_t begin, std::size_t end, bool measure, StepMeasures& m, bool& moved_far);
+  StepMeasures forces_and_integrate(bool measure);
   void check_leaks(bool full) const;
   [[noreturn]] void report_escape(std::size_t p) const;
   void measure_balance(double unbalanced_sum);
@@ -121,8 +125,14 @@ class Simulation {
   std::vector<Vec> wall_offset_since_build_;
   mutable bool rebuild_due_ = true;
 
-  // Per-particle stiffness sums of the current contacts: (sum max(kn, ks), sum ks).
-  std::vector<Eigen::Array2d> stiffness_;
+  // Per-pair results of the force pass, gathered per particle in a fixed order.
+  struct PairResult {
+    Vec force = Vec::Zero();  // on i (j gets minus it)
+    Spin torque_i = Dimension<dim>::zero_spin(), torque_j = Dimension<dim>::zero_spin();
+  };
+  std::vector<PairResult> pair_results_;
+  std::vector<std::int32_t> as_i_start_, as_j_start_, pairs_as_j_, wall_start_, gather_cursor_;
+  std::vector<double> unbalanced_;  // |F_unbalanced| per particle, on measuring cycles
 
   double time_ = 0.0;
   long cycle_ = 0;

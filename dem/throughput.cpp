@@ -2,7 +2,7 @@
 // peer codes were timed on (/work/shared/peers): 1100 disks of 5-6 mm radius
 // fall from rest in a box 0.35 m wide and pack; kn = ks = 1e8 N/m, dt = 1e-5 s,
 // viscous damping e = 0.5. Prints particle-steps per second of the step loop.
-//   dem_throughput [steps (default 150000)]
+//   dem_throughput [steps (default 150000)] [threads (default 1)]
 //   dem_throughput --study FILE   runs the study's DEM to its end criterion
 
 #include <fmt/format.h>
@@ -50,6 +50,7 @@ int run_study(const char* file) {
 int main(int argc, char** argv) {
   if (argc > 2 && std::string_view(argv[1]) == "--study") return run_study(argv[2]);
   const long steps = argc > 1 ? std::atol(argv[1]) : 150000;
+  const int threads = argc > 2 ? std::atoi(argv[2]) : 1;
   using geometry::EdgeKind;
   const geometry::Outline box({{0.0, 0.0}, {0.35, 0.0}, {0.35, 0.65}, {0.0, 0.65}},
                               {EdgeKind::wall, EdgeKind::wall, EdgeKind::atmosphere, EdgeKind::wall});
@@ -73,13 +74,14 @@ int main(int argc, char** argv) {
   settings.time_step = {1e-5, steps, 0.8};
   settings.end.cycles = steps;
   settings.end.equilibrium = false;
+  settings.threads = threads;
 
   dem::Simulation<2> simulation(dem::walls_from_outline(box), dem::generate_particles(box, spec), settings, box);
   const auto start = std::chrono::steady_clock::now();
   simulation.run();
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double rate = static_cast<double>(spec.count) * static_cast<double>(steps) / seconds;
-  fmt::print("{} particles, {} steps in {:.2f} s: {:.3g} particle-steps/s; {} contacts at the end, KE {:.3g} J\n",
-             spec.count, steps, seconds, rate, simulation.contact_count(), simulation.kinetic_energy());
+  fmt::print("{} particles, {} steps, {} threads in {:.2f} s: {:.3g} particle-steps/s; {} contacts at the end, KE {:.17g} J\n",
+             spec.count, steps, threads, seconds, rate, simulation.contact_count(), simulation.kinetic_energy());
   return 0;
 }

@@ -111,6 +111,7 @@ RunSummary run_study(const Study& study, const RunOptions& options) {
     }
     sim.restore(book.state);
   }
+  sim.set_threads(options.threads);
   // Samples at the checkpoint's own cycle are taken again in the pass below.
   ParticleHistory history = options.resume && std::filesystem::exists(dir / "history.h5")
                                 ? ParticleHistory::read(dir / "history.h5", sim.cycle())

@@ -13,6 +13,7 @@ struct RunOptions {
   std::filesystem::path out_dir;  // out/STUDY/dem
   bool resume = false;            // go on from out_dir/checkpoint.h5
   bool quiet = false;             // no progress output
+  int threads = 1;                // solver threads; results are bit-identical for any count
 };
 
 struct RunSummary {

@@ -1,0 +1,117 @@
+#include "cfd_cases/models.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace diefill::cfd {
+
+namespace {
+
+// 12 digits: exact for what a study states, without the tail of a sum (0.009000000000000001).
+std::string number(double v) { return fmt::format("{:.12g}", v); }
+
+// --- interfoam: the powder as a heavy fluid falling through air (VOF) -------
+ModelSetup interfoam_setup(const Study& s) {
+  ModelSetup m;
+  const double rho = s.powder.density * s.cfd.bulk_packing;
+  const double nu = s.cfd.viscosity / rho;  // interFoam takes kinematic viscosities
+  std::string transport;
+  if (s.cfd.rheology == "herschel_bulkley") {
+    // v1912's coefficients are kinematic: divide the stresses by the density.
+    // nu0 caps the viscosity of the unyielded powder: 1000 times the plastic
+    // one is stiff enough to hold a heap, soft enough for the time step.
+    transport = fmt::format(
+        "    transportModel  HerschelBulkley;\n"
+        "    HerschelBulkleyCoeffs\n    {{\n"
+        "        k               {};  // cfd.viscosity / rho\n"
+        "        n               {};  // cfd.flow_index\n"
+        "        tau0            {};  // cfd.yield_stress / rho\n"
+        "        nu0             {};  // 1000 k\n    }}",
+        number(nu), number(s.cfd.flow_index), number(s.cfd.yield_stress / rho), number(1000.0 * nu));
+  } else {
+    transport = fmt::format("    transportModel  Newtonian;\n    nu              {};  // cfd.viscosity / rho", number(nu));
+  }
+  m.variables["powder_transport"] = transport;
+  m.variables["powder_rho"] = number(rho);
+  m.default_values = {"volScalarFieldValue alpha.powder 0"};
+  m.fill_values = {"volScalarFieldValue alpha.powder 1"};
+  m.end_time = s.cfd.end_time;
+  m.write_interval = s.cfd.write_interval;
+  m.max_courant = s.cfd.max_courant;
+  m.max_delta_t = std::min(0.01, s.cfd.write_interval);
+  m.powder_density = rho;
+  return m;
+}
+
+// --- kinetic: twoPhaseEulerFoam, kinetic theory + frictional stress ---------
+ModelSetup kinetic_setup(const Study& s) {
+  ModelSetup m;
+  const double alpha_max = s.cfd.alpha_max;
+  // The particles start as DEM's do: the fill region's solid fraction, kept
+  // below the frictional regime so the start is not already a packed bed.
+  const double fill_fraction = s.powder.particle_count() * s.powder.mean_disk_area() / s.powder.fill.region.area();
+
+  const double alpha_min_friction = std::max(0.05, alpha_max - 0.12);
+  const double alpha_start = std::min(fill_fraction, 0.95 * alpha_min_friction);
+  m.variables["particle_rho"] = number(s.powder.density);
+  m.variables["particle_d"] = number(s.powder.radius_min + s.powder.radius_max);
+  m.variables["alpha_max"] = number(alpha_max);
+  m.variables["alpha_min_friction"] = number(alpha_min_friction);
+  m.variables["restitution"] = number(s.powder.damping.restitution);
+  m.variables["friction_angle"] = "28.5";
+  m.default_values = {"volScalarFieldValue alpha.particles 0", "volScalarFieldValue alpha.air 1"};
+  m.fill_values = {fmt::format("volScalarFieldValue alpha.particles {}", number(alpha_start)),
+                   fmt::format("volScalarFieldValue alpha.air {}", number(1.0 - alpha_start))};
+  m.end_time = s.cfd.end_time;
+  m.write_interval = s.cfd.write_interval;
+  // maxCo 0.3 was measured stable for a settling bed; a study may ask for less.
+  m.max_courant = std::min(s.cfd.max_courant, 0.3);
+  m.max_delta_t = std::min(1e-3, s.cfd.write_interval);
+  m.powder_density = s.powder.density;
+  return m;
+}
+
+// --- mixing: the thesis's heavy gas (mercury vapour) mixing with air --------
+ModelSetup mixing_setup(const Study& s) {
+  ModelSetup m;
+  // Mass fraction 0.1 of vapour (8.34 kg/m^3) in air (1.204 kg/m^3) as a
+  // volume fraction: (0.1 / 8.34) / (0.1 / 8.34 + 0.9 / 1.204).
+  const double heavy = 0.1 / 8.34, light = 0.9 / 1.204;
+  const double alpha = heavy / (heavy + light);
+  m.variables["heavy_alpha"] = fmt::format("{:.4f}", alpha);
+  m.default_values = {"volScalarFieldValue alpha.heavygas 0"};
+  m.fill_values = {fmt::format("volScalarFieldValue alpha.heavygas {:.6f}", alpha)};
+  m.end_time = s.cfd.mixing_end_time;
+  m.write_interval = s.cfd.mixing_end_time / 20.0;
+  m.max_courant = s.cfd.max_courant;
+  m.max_delta_t = 0.1;  // the thesis's time step
+  m.powder_density = 8.34;
+  return m;
+}
+
+}  // namespace
+
+const std::vector<Model>& models() {
+  static const std::vector<Model> table{
+      {"interfoam", "interFoam", "alpha.powder", "the powder as a heavy fluid falling through air (VOF)", interfoam_setup},
+      {"kinetic", "twoPhaseEulerFoam", "alpha.particles",
+       "Euler-Euler gas and particles, kinetic theory of granular flow with frictional stress", kinetic_setup},
+      {"mixing", "twoLiquidMixingFoam", "alpha.heavygas", "a heavy gas mixing with air (the thesis's example 1)",
+       mixing_setup},
+  };
+  return table;
+}
+
+const Model& find_model(const std::string& name) {
+  for (const Model& m : models()) {
+    if (m.name == name) return m;
+  }
+  std::vector<std::string> names;
+  for (const Model& m : models()) names.push_back(m.name);
+  throw std::invalid_argument(fmt::format("unknown CFD model '{}'; the models are {}.", name, fmt::join(names, ", ")));
+}
+
+}  // namespace diefill::cfd

@@ -1,0 +1,38 @@
+#pragma once
+// The CFD models: one table row each (name -> solver, template folder, what
+// the powder is in that model and how the study's keys set it up). To add a
+// model: a templates/<name>/ folder and one row in models.cpp.
+
+#include <string>
+#include <vector>
+
+#include "cfd_cases/templates.hpp"
+#include "geometry/study.hpp"
+
+namespace diefill::cfd {
+
+// What a model makes of a study: its own template variables and setFields
+// values, and the run's time controls.
+struct ModelSetup {
+  Variables variables;
+  std::vector<std::string> default_values;  // setFields entries for every cell
+  std::vector<std::string> fill_values;     // and for the cells in powder.fill.region
+  double end_time = 0.0, write_interval = 0.0;
+  double max_courant = 0.5;
+  double max_delta_t = 0.01;  // s
+  double powder_density = 0.0;  // kg/m^3 of the phase that stands for the powder
+};
+
+struct Model {
+  std::string name;          // the study's keyword (cfd.models, --model)
+  std::string solver;        // the OpenFOAM application
+  std::string powder_field;  // the volume fraction field of the powder's phase
+  std::string summary;
+  ModelSetup (*setup)(const Study& study);
+};
+
+const std::vector<Model>& models();
+// Throws std::invalid_argument listing the known models when `name` is none.
+const Model& find_model(const std::string& name);
+
+}  // namespace diefill::cfd

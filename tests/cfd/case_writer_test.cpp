@@ -1,0 +1,235 @@
+// Unit tests of the case writer that need no OpenFOAM: the blockMeshDict read
+// back as text (blocks, conforming cell counts, area, patches), the written
+// case folder, templates, the log parser and the field reader.
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <regex>
+#include <set>
+#include <sstream>
+
+#include "cfd_cases/block_mesh.hpp"
+#include "cfd_cases/case_writer.hpp"
+#include "cfd_cases/field_file.hpp"
+#include "cfd_cases/runner.hpp"
+#include "cfd_cases/templates.hpp"
+#include "cfd_test_support.hpp"
+
+namespace diefill::cfd {
+namespace {
+
+namespace fs = std::filesystem;
+using test::study;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The blockMeshDict as blockMesh would read it: vertices, hexes with their
+// cell counts, patches with their faces.
+struct ParsedDict {
+  std::vector<std::array<double, 3>> vertices;
+  struct Hex {
+    std::array<int, 8> v;
+    std::array<int, 3> n;
+  };
+  std::vector<Hex> hexes;
+  std::map<std::string, std::vector<std::array<int, 4>>> patches;
+  std::map<std::string, std::string> patch_types;
+};
+
+ParsedDict parse_dict(const std::string& text) {
+  ParsedDict d;
+  const std::string vertices = text.substr(text.find("vertices"), text.find("blocks") - text.find("vertices"));
+  const std::regex vertex(R"(\(([-0-9.e]+) ([-0-9.e]+) ([-0-9.e]+)\))");
+  for (std::sregex_iterator it(vertices.begin(), vertices.end(), vertex), end; it != end; ++it) {
+    d.vertices.push_back({std::stod((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3])});
+  }
+  const std::regex hex(R"(hex \(([0-9 ]+)\) \((\d+) (\d+) (\d+)\) simpleGrading \(1 1 1\))");
+  for (std::sregex_iterator it(text.begin(), text.end(), hex), end; it != end; ++it) {
+    ParsedDict::Hex h;
+    std::istringstream corners((*it)[1].str());
+    for (int& c : h.v) corners >> c;
+    h.n = {std::stoi((*it)[2]), std::stoi((*it)[3]), std::stoi((*it)[4])};
+    d.hexes.push_back(h);
+  }
+  const std::string boundary = text.substr(text.find("boundary"));
+  const std::regex patch(R"((\w+)\s*\{\s*type (\w+);\s*faces\s*\(([^;]*?)\);)");
+  const std::regex face(R"(\((\d+) (\d+) (\d+) (\d+)\))");
+  for (std::sregex_iterator it(boundary.begin(), boundary.end(), patch), end; it != end; ++it) {
+    const std::string name = (*it)[1], faces = (*it)[3];
+    d.patch_types[name] = (*it)[2];
+    for (std::sregex_iterator f(faces.begin(), faces.end(), face); f != end; ++f) {
+      d.patches[name].push_back({std::stoi((*f)[1]), std::stoi((*f)[2]), std::stoi((*f)[3]), std::stoi((*f)[4])});
+    }
+  }
+  return d;
+}
+
+TEST(BlockMeshDict, OneBlockPerRectangleWithConformingCellsAndTheDiesArea) {
+  // Every shipped study: as many hexes as rectangles, cell counts
+  // max(1, round(length / cell_size)), equal counts across shared faces, and
+  // the blocks' areas summing to the outline's.
+  for (const char* name : {"ci-small", "thesis-model1", "thesis-model2"}) {
+    const Study s = study(name);
+    const double h = s.cfd.cell_size;
+    const ParsedDict d = parse_dict(block_mesh_dict(plan_block_mesh(s.die.outline, h, 0.0)));
+    ASSERT_EQ(d.hexes.size(), s.die.outline.rectangles().size()) << name;
+    double area = 0.0;
+    std::map<std::pair<int, int>, int> cells_on_edge;  // vertex pair -> cells along it
+    for (const auto& hex : d.hexes) {
+      const auto& p0 = d.vertices[hex.v[0]];
+      const auto& p2 = d.vertices[hex.v[2]];
+      const double w = p2[0] - p0[0], t = p2[1] - p0[1];
+      area += w * t;
+      EXPECT_EQ(hex.n[0], std::max(1L, std::lround(w / h))) << name;
+      EXPECT_EQ(hex.n[1], std::max(1L, std::lround(t / h))) << name;
+      EXPECT_EQ(hex.n[2], 1) << name;
+      // Edges 0-1 and 3-2 run along x, 0-3 and 1-2 along y; a shared edge must get one count.
+      const std::pair<int, int> edges[] = {{hex.v[0], hex.v[1]}, {hex.v[3], hex.v[2]}, {hex.v[0], hex.v[3]}, {hex.v[1], hex.v[2]}};
+      const int counts[] = {hex.n[0], hex.n[0], hex.n[1], hex.n[1]};
+      for (int e = 0; e < 4; ++e) {
+        auto [it, added] = cells_on_edge.emplace(edges[e], counts[e]);
+        EXPECT_EQ(it->second, counts[e]) << name << ": blocks disagree on the cells along an edge";
+      }
+    }
+    EXPECT_NEAR(area, s.die.outline.area(), 1e-12 * s.die.outline.area()) << name;
+  }
+}
+
+TEST(BlockMeshDict, PatchesCoverTheOutlineEdgesByKind) {
+  // The faces of walls, atmosphere and vent add up to the lengths of the
+  // outline's edges of that kind; front and back are empty, two per block.
+  for (const char* name : {"ci-small", "thesis-model1", "thesis-model2"}) {
+    const Study s = study(name);
+    const ParsedDict d = parse_dict(block_mesh_dict(plan_block_mesh(s.die.outline, s.cfd.cell_size, 0.0)));
+    std::map<std::string, double> expected;
+    for (const auto& e : s.die.outline.edges()) expected[patch_name(e.kind)] += e.length();
+    for (const auto& [patch, length] : expected) {
+      double total = 0.0;
+      for (const auto& f : d.patches.at(patch)) {
+        const auto &a = d.vertices[f[0]], &b = d.vertices[f[2]];  // opposite corners
+        total += std::hypot(b[0] - a[0], b[1] - a[1]);
+      }
+      EXPECT_NEAR(total, length, 1e-12) << name << " patch " << patch;
+    }
+    EXPECT_EQ(d.patch_types.at("walls"), "wall");
+    EXPECT_EQ(d.patch_types.at("atmosphere"), "patch");
+    EXPECT_EQ(d.patch_types.at("frontAndBack"), "empty");
+    EXPECT_EQ(d.patches.at("frontAndBack").size(), 2 * d.hexes.size()) << name;
+  }
+}
+
+TEST(BlockMeshDict, ThreeDimensionalDieIsExtrudedWithWallsFrontAndBack) {
+  // depth > 0: whole cells through the depth and no empty patch.
+  Study s = study("ci-small");
+  const BlockMesh mesh = plan_block_mesh(s.die.outline, 0.01, 0.05);
+  EXPECT_EQ(mesh.z_cells, 5);
+  EXPECT_EQ(mesh.patches.count("frontAndBack"), 0u);
+  EXPECT_EQ(mesh.cell_count(), 432L * 5);
+}
+
+TEST(CaseWriter, WritesAnOrdinaryCaseThatRecordsItsStudy) {
+  // Every file of a tutorial-style case, no placeholder left, the resolved
+  // study inside that loads back to the same study, and the study's times.
+  const Study s = study("ci-small");
+  const fs::path dir = fs::temp_directory_path() / "diefill-case-writer-test";
+  fs::remove_all(dir);
+  for (const Model& m : models()) {
+    const CaseInfo info = write_case(s, m.name, dir / m.name, {2});
+    for (const char* f : {"Allrun", "Allclean", "case.foam", "diefill-study.toml", "diefill-case.json", "constant/g",
+                          "system/blockMeshDict", "system/controlDict", "system/fvSchemes", "system/fvSolution",
+                          "system/setFieldsDict", "system/decomposeParDict"}) {
+      EXPECT_TRUE(fs::exists(info.dir / f)) << m.name << ": " << f;
+    }
+    EXPECT_TRUE(fs::exists(info.dir / "0.orig" / m.powder_field)) << m.name;
+    EXPECT_NE(fs::status(info.dir / "Allrun").permissions() & fs::perms::owner_exec, fs::perms::none);
+    for (const auto& entry : fs::recursive_directory_iterator(info.dir)) {
+      if (entry.is_regular_file()) {
+        EXPECT_FALSE(std::regex_search(read(entry.path()), std::regex("@[a-z_]+@"))) << entry.path();
+      }
+    }
+    EXPECT_EQ(parse_study(read(info.dir / "diefill-study.toml"), "case.toml"), s) << m.name;
+    const std::string control = read(info.dir / "system/controlDict");
+    EXPECT_NE(control.find("application     " + m.solver + ";"), std::string::npos);
+    const double end = m.name == "mixing" ? s.cfd.mixing_end_time : s.cfd.end_time;
+    EXPECT_NE(control.find(fmt::format("endTime         {};", end)), std::string::npos) << control;
+    EXPECT_NE(read(info.dir / "system/setFieldsDict").find("box (0 0.16 -1e3) (0.12 0.37 1e3);"), std::string::npos);
+    EXPECT_NE(read(info.dir / "Allrun").find("runParallel"), std::string::npos);
+    EXPECT_EQ(read_case_info(info.dir).powder_field, m.powder_field);
+  }
+  // The interfoam powder: bulk density, kinematic viscosity.
+  const std::string transport = read(dir / "interfoam/constant/transportProperties");
+  EXPECT_NE(transport.find(fmt::format("rho             {};", 7800.0 * 0.83)), std::string::npos) << transport;
+  // The kinetic particles: diameter 2 * mean radius (4.5 mm), alphaMax.
+  EXPECT_NE(read(dir / "kinetic/constant/phaseProperties").find("d               0.009;"), std::string::npos);
+  EXPECT_NE(read(dir / "kinetic/constant/turbulenceProperties.particles").find("JohnsonJacksonSchaeffer"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(CaseWriter, HerschelBulkleyCoefficientsAreKinematic) {
+  // tau0 and k are divided by the powder's bulk density.
+  const Study s = parse_study(to_toml(study("ci-small")), "hb.toml",
+                              {Override::parse("cfd.rheology=herschel_bulkley"), Override::parse("cfd.yield_stress=64.74")});
+  const fs::path dir = fs::temp_directory_path() / "diefill-hb-test";
+  write_case(s, "interfoam", dir);
+  const std::string transport = read(dir / "constant/transportProperties");
+  EXPECT_NE(transport.find("transportModel  HerschelBulkley;"), std::string::npos);
+  EXPECT_NE(transport.find(fmt::format("tau0            {:.12g};", 64.74 / 6474.0)), std::string::npos) << transport;
+  fs::remove_all(dir);
+}
+
+TEST(CaseWriter, RefusesToOverwriteAFolderItDidNotWrite) {
+  const fs::path dir = fs::temp_directory_path() / "diefill-not-a-case";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir / "precious.txt") << "keep me";
+  EXPECT_THROW(write_case(study("ci-small"), "interfoam", dir), std::runtime_error);
+  EXPECT_TRUE(fs::exists(dir / "precious.txt"));
+  EXPECT_THROW(write_case(study("ci-small"), "vof", dir / "x"), std::invalid_argument);
+  fs::remove_all(dir);
+}
+
+TEST(Templates, AnUnknownPlaceholderIsAnError) {
+  EXPECT_EQ(render("endTime @end@; a@b", {{"end", "1"}}, "t"), "endTime 1; a@b");
+  EXPECT_THROW(render("x @missing@", {}, "t"), std::logic_error);
+}
+
+TEST(SolverLog, ParsesTimeStepCourantAndNan) {
+  SolverLogParser p;
+  p.feed("Courant Number mean: 0.01 max: 0.25\nInterface Courant Number mean: 0 max: 0\ndeltaT = 0.00125\nTi");
+  p.feed("me = 0.0125\n\nsmoothSolver:  Solving for Ux, Initial residual = 1, Final residual = 2e-09, No Iterations 1\n");
+  EXPECT_DOUBLE_EQ(p.progress().time, 0.0125);
+  EXPECT_DOUBLE_EQ(p.progress().delta_t, 0.00125);
+  EXPECT_DOUBLE_EQ(p.progress().courant_max, 0.25);
+  EXPECT_EQ(p.progress().steps, 1);
+  EXPECT_FALSE(p.progress().not_a_number);
+  p.feed("DICPCG:  Solving for p_rgh, Initial residual = nan, Final residual = nan, No Iterations 1000\nEnd\n");
+  EXPECT_TRUE(p.progress().not_a_number);
+  EXPECT_TRUE(p.progress().ended);
+}
+
+TEST(FieldFile, ReadsUniformAndNonuniformFields) {
+  const fs::path dir = fs::temp_directory_path() / "diefill-field-test";
+  fs::create_directories(dir);
+  std::ofstream(dir / "a") << "FoamFile\n{\n    object a;\n}\ndimensions [0 0 0 0 0 0 0];\n\n"
+                              "internalField   nonuniform List<scalar> \n3\n(\n0.5\n1e-3\n-2\n)\n;\n"
+                              "boundaryField { w { type zeroGradient; } }\n";
+  std::ofstream(dir / "u") << "internalField   uniform (1 2 3);\n";
+  EXPECT_EQ(read_scalar_field(dir / "a"), (std::vector<double>{0.5, 1e-3, -2}));
+  EXPECT_THROW(read_scalar_field(dir / "a", 4), std::runtime_error);
+  const auto u = read_vector_field(dir / "u", 2);
+  ASSERT_EQ(u.size(), 2u);
+  EXPECT_EQ(u[1], (std::array<double, 3>{1, 2, 3}));
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace diefill::cfd

@@ -1,0 +1,257 @@
+// Physics and pipeline checks that need OpenFOAM (ctest label openfoam). Most
+// read the ci-small cases that the fixture cfd.run_ci_small ran; each test is
+// skipped, saying why, when OpenFOAM or those runs are missing.
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "cfd_cases/case_writer.hpp"
+#include "cfd_cases/field_file.hpp"
+#include "cfd_cases/runner.hpp"
+#include "cfd_test_support.hpp"
+
+namespace diefill::cfd {
+namespace {
+
+namespace fs = std::filesystem;
+using test::kRuns;
+using test::kSource;
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+#define REQUIRE_OPENFOAM()                                                                         \
+  if (!openfoam_available()) GTEST_SKIP() << "OpenFOAM is not installed (" << openfoam_bashrc() \
+                                          << " is missing); install Debian's openfoam package."
+
+// A case the fixture ran, or skip.
+#define REQUIRE_RUN(dir)                                                                            \
+  REQUIRE_OPENFOAM();                                                                               \
+  if (!fs::exists((dir) / "log.blockMesh"))                                                         \
+  GTEST_SKIP() << (dir) << " was not run; run the fixture first: ctest -R cfd (it runs cfd.run_ci_small)"
+
+// The powder's mass per unit depth (kg/m): sum of alpha * rho * V over the cells, over the thickness.
+double powder_mass(const CaseInfo& info, const std::string& time) {
+  return volume_integral(info.dir, time, info.powder_field) * info.powder_density / info.thickness;
+}
+
+TEST(OpenFoamMesh, GeneratedMeshesPassCheckMeshAndHoldTheDiesArea) {
+  // checkMesh says "Mesh OK." for every ci-small case, and the cell volumes
+  // OpenFOAM computed (0/V), over the thickness, add up to the outline's area
+  // (exact up to the 10 digits the fields are written with).
+  const Study s = test::study("ci-small");
+  for (const char* model : {"interfoam", "kinetic", "mixing"}) {
+    const fs::path dir = kRuns / "serial" / model;
+    REQUIRE_RUN(dir);
+    EXPECT_NE(read(dir / "log.checkMesh").find("Mesh OK."), std::string::npos) << model;
+    const CaseInfo info = read_case_info(dir);
+    const std::vector<double> v = read_scalar_field(dir / "0" / "V");
+    double area = 0.0;
+    for (double x : v) area += x / info.thickness;
+    EXPECT_EQ(static_cast<long>(v.size()), info.cells);
+    EXPECT_NEAR(area, s.die.outline.area(), 1e-9 * s.die.outline.area()) << model;
+  }
+}
+
+TEST(OpenFoamMesh, ThesisDiesMeshAndPassCheckMesh) {
+  // The thesis dies at their own cell sizes: blockMesh, checkMesh, Mesh OK.
+  REQUIRE_OPENFOAM();
+  for (const char* name : {"thesis-model1", "thesis-model2"}) {
+    const fs::path dir = fs::temp_directory_path() / "diefill-mesh-test" / name;
+    const CaseInfo info = write_case(test::study(name), "interfoam", dir);
+    run_tool(dir, {"blockMesh"}, "blockMesh");
+    run_tool(dir, {"checkMesh"}, "checkMesh");
+    EXPECT_NE(read(dir / "log.checkMesh").find("Mesh OK."), std::string::npos) << name;
+    EXPECT_NE(read(dir / "log.checkMesh").find(fmt::format("cells:            {}", info.cells)), std::string::npos) << name;
+  }
+  fs::remove_all(fs::temp_directory_path() / "diefill-mesh-test");
+}
+
+TEST(OpenFoamPhysics, HeavyFluidAtRestHasHydrostaticPressure) {
+  // A rectangular die half filled with the heavy fluid at rest: interFoam's p
+  // (p_rgh + rho g h) at the bottom cells exceeds p at the top cells by the
+  // weight of the columns between, rho_powder g (H - y_b) + rho_air g (y_t - H),
+  // within 1% (the tolerance; the interface lies on a cell face, so
+  // the only error is the solver's: measured ~1e-4).
+  REQUIRE_OPENFOAM();
+  const Study s = load_study(kSource / "tests/cfd/hydrostatic.toml");
+  const fs::path dir = fs::temp_directory_path() / "diefill-hydrostatic";
+  const CaseInfo info = write_case(s, "interfoam", dir);
+  RunOptions quiet;
+  quiet.quiet = true;
+  const RunSummary run = run_case(info, quiet);
+  const auto centres = read_vector_field(dir / "0" / "C");
+  const std::vector<double> p = read_scalar_field(dir / run.last_time / "p", centres.size());
+  const std::vector<double> alpha = read_scalar_field(dir / run.last_time / "alpha.powder", centres.size());
+  const double g = 9.81, H = 0.10, rho_powder = info.powder_density, rho_air = 1.0;
+  double y_bottom = 1e9, y_top = -1e9;
+  for (const auto& c : centres) {
+    y_bottom = std::min(y_bottom, c[1]);
+    y_top = std::max(y_top, c[1]);
+  }
+  double p_bottom = 0.0, p_top = 0.0;
+  int n_bottom = 0, n_top = 0;
+  for (size_t i = 0; i < centres.size(); ++i) {
+    if (std::abs(centres[i][1] - y_bottom) < 1e-9) p_bottom += p[i], ++n_bottom;
+    if (std::abs(centres[i][1] - y_top) < 1e-9) p_top += p[i], ++n_top;
+  }
+  p_bottom /= n_bottom;
+  p_top /= n_top;
+  const double expected = rho_powder * g * (H - y_bottom) + rho_air * g * (y_top - H);
+  const double error = std::abs((p_bottom - p_top) - expected) / expected;
+  RecordProperty("hydrostatic_relative_error", std::to_string(error));
+  std::printf("hydrostatic: p_bottom - p_top = %.6g Pa, rho g h = %.6g Pa, relative error %.3g\n", p_bottom - p_top,
+              expected, error);
+  EXPECT_LT(error, 0.01);
+  // And the fluid stayed at rest: the interface has not moved.
+  double filled = 0.0;
+  for (double a : alpha) filled += a;
+  EXPECT_NEAR(filled, 100.0, 0.01);  // 10 x 10 cells below H
+  fs::remove_all(dir);
+}
+
+void expect_mass_conserved(const std::string& model) {
+  const fs::path dir = kRuns / "serial" / model;
+  REQUIRE_RUN(dir);
+  const CaseInfo info = read_case_info(dir);
+  const std::vector<std::string> times = time_folders(dir);
+  ASSERT_GE(times.size(), 2u);
+  const double start = powder_mass(info, times.front());
+  for (const std::string& t : times) {
+    const double m = powder_mass(info, t);
+    const double error = std::abs(m - start) / start;
+    std::printf("%s: t = %s s, powder mass %.6g kg/m, relative change %.3g\n", model.c_str(), t.c_str(), m, error);
+    EXPECT_LT(error, 0.005) << model << " at t = " << t;
+  }
+}
+
+TEST(OpenFoamPhysics, InterfoamConservesThePowdersMass) {
+  // Integral of alpha * rho over the cells, from the field files at every
+  // written time, within 0.5% of the start (MULES keeps alpha bounded and
+  // conservative; measured ~1e-6 while no powder reaches an outlet).
+  expect_mass_conserved("interfoam");
+}
+
+TEST(OpenFoamPhysics, KineticConservesThePowdersMass) {
+  // The same for the particle phase of twoPhaseEulerFoam: within 0.5%.
+  expect_mass_conserved("kinetic");
+}
+
+TEST(OpenFoamPhysics, HeavyGasMixesWithTheAir) {
+  // The thesis's example 1 "mixes" and so fails as a powder model: a powder
+  // would pack at the bottom, the heavy gas spreads. Its peak concentration
+  // falls by at least a quarter (measured: a third in 40 s), and the cells
+  // below the release region, which started without any, end within a factor
+  // 2 of the mean concentration of the die up to the top of that region
+  // (measured 1.45: the mixture is heavier than air and settles somewhat).
+  // Mass is not checked: the top is open and some gas leaves (measured 31%).
+  const fs::path dir = kRuns / "serial" / "mixing";
+  REQUIRE_RUN(dir);
+  const Study s = load_study(dir / "diefill-study.toml");
+  const Box& start = s.cfd.start_region(s.powder.fill);
+  const std::vector<std::string> times = time_folders(dir);
+  const auto centres = read_vector_field(dir / "0" / "C");
+  const std::vector<double> v = read_scalar_field(dir / "0" / "V");
+  const std::vector<double> a0 = read_scalar_field(dir / times.front() / "alpha.heavygas", v.size());
+  const std::vector<double> a1 = read_scalar_field(dir / times.back() / "alpha.heavygas", v.size());
+  double mass0 = 0.0, mass1 = 0.0, below = 0.0, below_volume = 0.0, up_to_top = 0.0, up_to_top_volume = 0.0;
+  for (size_t i = 0; i < v.size(); ++i) {
+    mass0 += a0[i] * v[i];
+    mass1 += a1[i] * v[i];
+    if (centres[i][1] < start.min.y()) below += a1[i] * v[i], below_volume += v[i];
+    if (centres[i][1] < start.max.y()) up_to_top += a1[i] * v[i], up_to_top_volume += v[i];
+  }
+  const double peak0 = *std::max_element(a0.begin(), a0.end()), peak1 = *std::max_element(a1.begin(), a1.end());
+  const double ratio = (below / below_volume) / (up_to_top / up_to_top_volume);
+  std::printf("mixing at t = %s s: mass change %.3g, peak %.4f -> %.4f, below the release / mean %.3f\n",
+              times.back().c_str(), mass1 / mass0 - 1.0, peak0, peak1, ratio);
+  EXPECT_LT(peak1, 0.75 * peak0);
+  EXPECT_GT(ratio, 0.5);
+  EXPECT_LT(ratio, 2.0);
+}
+
+// The powder's volume and centre of mass (x, y) at one time.
+struct Moments {
+  double volume = 0.0, x = 0.0, y = 0.0;
+};
+Moments moments(const fs::path& dir, const std::string& time, const std::string& field) {
+  const auto centres = read_vector_field(dir / "0" / "C");
+  const std::vector<double> v = read_scalar_field(dir / "0" / "V");
+  const std::vector<double> a = read_scalar_field(dir / time / field, v.size());
+  Moments m;
+  for (size_t i = 0; i < v.size(); ++i) {
+    m.volume += a[i] * v[i];
+    m.x += a[i] * v[i] * centres[i][0];
+    m.y += a[i] * v[i] * centres[i][1];
+  }
+  m.x /= m.volume;
+  m.y /= m.volume;
+  return m;
+}
+
+TEST(OpenFoamParallel, SerialAndTwoProcessRunsAgree) {
+  // interfoam on ci-small, serial and decomposed on 2 processes. The two
+  // differ only by the linear solvers' tolerance (1e-8, the preconditioner
+  // differs per subdomain). Before the powder lands (the first written time)
+  // that difference stays small: max |d alpha| < 1e-3. After impact the
+  // splashing flow amplifies it (measured: O(1) locally by 0.5 s, as any
+  // chaotic flow does), so at the end time the comparison is of what the
+  // solver tolerance still decides: the powder's volume (to 1e-5, both
+  // conserve it) and its centre of mass (within one cell).
+  const fs::path serial = kRuns / "serial" / "interfoam", parallel = kRuns / "np2" / "interfoam";
+  REQUIRE_RUN(serial);
+  REQUIRE_RUN(parallel);
+  const std::vector<std::string> ts = time_folders(serial), tp = time_folders(parallel);
+  ASSERT_EQ(ts, tp);
+  ASSERT_GE(ts.size(), 3u);
+  const std::vector<double> v = read_scalar_field(serial / "0" / "V");
+  const std::string early = ts[1];
+  const std::vector<double> a = read_scalar_field(serial / early / "alpha.powder", v.size());
+  const std::vector<double> b = read_scalar_field(parallel / early / "alpha.powder", v.size());
+  double max_diff = 0.0;
+  for (size_t i = 0; i < v.size(); ++i) max_diff = std::max(max_diff, std::abs(a[i] - b[i]));
+  const Moments ms = moments(serial, ts.back(), "alpha.powder"), mp = moments(parallel, tp.back(), "alpha.powder");
+  const double cell = read_case_info(serial).thickness;  // one cell thick in 2D
+  std::printf("serial vs np 2: max |d alpha| %.3g at t = %s s; at t = %s s volume %.3g, centre of mass (%.3g, %.3g) m apart\n",
+              max_diff, early.c_str(), ts.back().c_str(), std::abs(ms.volume / mp.volume - 1.0), std::abs(ms.x - mp.x),
+              std::abs(ms.y - mp.y));
+  EXPECT_LT(max_diff, 1e-3);
+  EXPECT_NEAR(ms.volume / mp.volume, 1.0, 1e-5);
+  EXPECT_LT(std::abs(ms.x - mp.x), cell);
+  EXPECT_LT(std::abs(ms.y - mp.y), cell);
+}
+
+TEST(OpenFoamFailure, AFatalErrorIsReportedWithItsLines) {
+  // A case whose dictionary lacks an entry: setFields or the solver stops with
+  // FOAM FATAL IO ERROR, and run_case's message carries that error's lines.
+  REQUIRE_OPENFOAM();
+  const fs::path dir = fs::temp_directory_path() / "diefill-fatal";
+  const CaseInfo info = write_case(load_study(kSource / "tests/cfd/hydrostatic.toml"), "interfoam", dir);
+  std::string transport = read(dir / "constant/transportProperties");
+  transport.erase(transport.find("sigma"));
+  std::ofstream(dir / "constant/transportProperties") << transport;
+  RunOptions quiet;
+  quiet.quiet = true;
+  try {
+    run_case(info, quiet);
+    FAIL() << "a case without sigma ran";
+  } catch (const CfdRunError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("interFoam failed"), std::string::npos) << m;
+    EXPECT_NE(m.find("FOAM FATAL"), std::string::npos) << m;
+    EXPECT_NE(m.find("sigma"), std::string::npos) << m;
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace diefill::cfd
