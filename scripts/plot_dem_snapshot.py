@@ -34,14 +34,29 @@ def die_edges(study_text):
     return edges
 
 
-def local_solid_fraction(position, radius, cell):
-    """Solid fraction of the cell around each particle (centre-binned disk areas)."""
-    keys = np.floor(position / cell).astype(np.int64)
-    area = np.pi * radius**2
-    sums = {}
-    for k, a in zip(map(tuple, keys), area):
-        sums[k] = sums.get(k, 0.0) + a
-    return np.array([sums[tuple(k)] / cell**2 for k in keys])
+def local_solid_fraction(position, radius, window):
+    """Solid fraction in a square window of side `window` around each particle:
+    the disks are rasterised on pixels of a third of the smallest radius, and
+    the covered share of the window's pixels is read off a summed-area table."""
+    pixel = radius.min() / 3.0
+    lo = position.min(axis=0) - radius.max() - window
+    shape = np.ceil((position.max(axis=0) + radius.max() + window - lo) / pixel).astype(int) + 1
+    covered = np.zeros((shape[1], shape[0]), dtype=bool)
+    for (x, y), r in zip(position, radius):
+        i0, i1 = int((x - r - lo[0]) / pixel), int((x + r - lo[0]) / pixel) + 1
+        j0, j1 = int((y - r - lo[1]) / pixel), int((y + r - lo[1]) / pixel) + 1
+        xs = lo[0] + (np.arange(i0, i1) + 0.5) * pixel
+        ys = lo[1] + (np.arange(j0, j1) + 0.5) * pixel
+        covered[j0:j1, i0:i1] |= (xs[None, :] - x) ** 2 + (ys[:, None] - y) ** 2 <= r * r
+    table = np.zeros((shape[1] + 1, shape[0] + 1))
+    table[1:, 1:] = covered.cumsum(axis=0).cumsum(axis=1)
+    half = max(1, int(round(0.5 * window / pixel)))
+    i = ((position[:, 0] - lo[0]) / pixel).astype(int)
+    j = ((position[:, 1] - lo[1]) / pixel).astype(int)
+    i0, i1 = np.clip(i - half, 0, shape[0]), np.clip(i + half, 0, shape[0])
+    j0, j1 = np.clip(j - half, 0, shape[1]), np.clip(j + half, 0, shape[1])
+    count = table[j1, i1] - table[j0, i1] - table[j1, i0] + table[j0, i0]
+    return count / ((i1 - i0) * (j1 - j0))
 
 
 def main():
@@ -73,13 +88,14 @@ def main():
     xs = [p[0] for a, b, _ in edges for p in (a, b)]
     ys = [p[1] for a, b, _ in edges for p in (a, b)]
     width, height = max(xs) - min(xs), max(ys) - min(ys)
-    fig, ax = plt.subplots(figsize=(2.0 + 7.0 * width / max(width, height), 1.0 + 8.0 * height / max(width, height)))
+    # At least 5 inches wide, so that a tall, narrow die keeps its title and labels.
+    fig, ax = plt.subplots(figsize=(max(5.0, 2.0 + 7.0 * width / max(width, height)), 1.0 + 8.0 * height / max(width, height)))
 
     if args.colour == "speed":
         values, label, cmap = np.linalg.norm(velocity, axis=1), "speed (m/s)", "viridis"
     else:
-        values = local_solid_fraction(position, radius, 4.0 * radius.max())
-        label, cmap = "local solid fraction (-)", "cividis"
+        values = local_solid_fraction(position, radius, 6.0 * radius.max())
+        label, cmap = "local solid fraction, 6 r_max window (-)", "cividis"
     disks = PatchCollection([Circle(p, r) for p, r in zip(position, radius)], cmap=cmap, linewidths=0)
     disks.set_array(values)
     ax.add_collection(disks)
