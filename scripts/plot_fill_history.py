@@ -1,0 +1,38 @@
+#!/usr/bin/python3
+"""Solid fraction of each named region over time, by DEM (lines) and CFD
+(dashes): the fill history.   plot_fill_history.py out/STUDY/compare/MODEL -o DIR"""
+import argparse
+
+import h5py
+
+from plotlib import CompareResult, plt, save, text_attr
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("compare_dir")
+    parser.add_argument("-o", "--output", required=True)
+    args = parser.parse_args()
+    c = CompareResult(args.compare_dir)
+    with h5py.File(c.dir / "series.h5", "r") as f:
+        names = text_attr(f, "region_names").split(",")
+        dem_t, dem = f["dem/time"][:], f["dem/region_solid_fraction"][:]
+        cfd_t, cfd = f["cfd/time"][:], f["cfd/region_solid_fraction"][:]
+    fig, ax = plt.subplots(figsize=(8, 5))
+    for k, name in enumerate(names):
+        colour = f"C{k % 10}"
+        if len(dem_t):
+            ax.plot(dem_t, dem[:, k], "-", color=colour, label=f"{name}: DEM")
+        if len(cfd_t):
+            ax.plot(cfd_t, cfd[:, k], "--", color=colour, label=f"{name}: CFD")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("solid fraction of the region (-)")
+    ax.set_title(f"{c.study}: fill history, DEM and CFD {c.model}")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8, ncol=2)
+    fig.tight_layout()
+    save(fig, f"{args.output}/fill_history_{c.model}")
+
+
+if __name__ == "__main__":
+    main()
