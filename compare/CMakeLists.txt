@@ -7,6 +7,7 @@ add_library(diefill_compare
   metrics.cpp
   writers.cpp
   run.cpp
+  series.cpp
 )
 add_library(diefill::compare ALIAS diefill_compare)
 target_include_directories(diefill_compare PUBLIC ${PROJECT_SOURCE_DIR})

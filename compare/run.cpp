@@ -1,6 +1,7 @@
 #include "compare/run.hpp"
 
 #include "cfd_cases/models.hpp"
+#include "compare/series.hpp"
 #include "compare/writers.hpp"
 
 namespace diefill::compare {
@@ -33,6 +34,7 @@ CompareSummary run_compare(const Study& study, CompareOptions o) {
   CompareSummary summary{compute_metrics(study, fields, dem, phases), dem.time, cfd.time, o.out_dir};
   Provenance provenance{study.name, study.text, o.model, dem.path, cfd.case_dir, dem.time, cfd.time};
   write_compare_outputs(o.out_dir, fields, summary.metrics, provenance);
+  write_series(o.out_dir / "series.h5", study, o.dem_dir, o.cfd_case, phases, fields.grid, fields.inside);
   return summary;
 }
 

@@ -88,6 +88,7 @@ void Simulation<dim>::derive_particle_constants() {
   inverse_inertia_.resize(n);
   free_step_ratio_.resize(n);
   unbalanced_.assign(n, 0.0);
+  stiffness_.assign(n, Eigen::Array2d::Zero());
   const double k_max = std::max(settings_.particle_law.max_stiffness(), settings_.wall_law.max_stiffness());
   const double ks_max = std::max(settings_.particle_law.shear.ks, settings_.wall_law.shear.ks);
   double mgr = 0.0;
@@ -202,6 +203,7 @@ void Simulation<dim>::build_gather_index() {
 // force sum for the equilibrium check is taken serially from per-particle values.
 
 template <int dim>
+template <bool scatter>
 void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end) {
   using D = Dimension<dim>;
   const Vec* x = particles_.position.data();
@@ -214,6 +216,10 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end) {
   const bool needs_mass = law.dashpot.damping_ratio > 0.0;
   PairContact<dim>* pairs = pairs_.data();
   PairResult* results = pair_results_.data();
+  Vec* force = particles_.force.data();
+  Spin* torque = particles_.torque.data();
+  Eigen::Array2d* stiffness = stiffness_.data();
+  const Eigen::Array2d pair_stiffness(law.max_stiffness(), law.shear.ks);
   for (std::size_t k = begin; k < end; ++k) {
     PairContact<dim>& c = pairs[k];
     const Vec d = x[c.j] - x[c.i];
@@ -239,14 +245,25 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end) {
     const ContactForce<dim> out = evaluate(law, s);
     c.normal_force = out.normal_force;
     c.shear = out.shear_force;
-    PairResult& r = results[k];
-    r.force = out.shear_force - out.normal_force * n;
-    r.torque_i = D::moment(bi * n, out.shear_force);
-    r.torque_j = D::moment(bj * n, out.shear_force);
+    const Vec f = out.shear_force - out.normal_force * n;
+    if constexpr (scatter) {  // one thread: add into the particles' accumulators in list order
+      force[c.i] += f;
+      force[c.j] -= f;
+      torque[c.i] += D::moment(bi * n, out.shear_force);
+      torque[c.j] += D::moment(bj * n, out.shear_force);
+      stiffness[c.i] += pair_stiffness;
+      stiffness[c.j] += pair_stiffness;
+    } else {
+      PairResult& r = results[k];
+      r.force = f;
+      r.torque_i = D::moment(bi * n, out.shear_force);
+      r.torque_j = D::moment(bj * n, out.shear_force);
+    }
   }
 }
 
 template <int dim>
+template <bool gather>
 void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, bool measure, StepMeasures& m,
                                            bool& moved_far) {
   using D = Dimension<dim>;
@@ -264,6 +281,9 @@ void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, b
   const std::int32_t* as_i_start = as_i_start_.data();
   const std::int32_t* wall_start = wall_start_.data();
   WallContact<dim>* wall_contacts = wall_contacts_.data();
+  Vec* accumulated_force = particles_.force.data();
+  Spin* accumulated_torque = particles_.torque.data();
+  Eigen::Array2d* accumulated_stiffness = stiffness_.data();
   const Vec g = settings_.gravity;
   const double alpha = settings_.local_damping;
   const double dt = dt_;
@@ -277,18 +297,27 @@ void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, b
     Vec force = Vec::Zero();
     Spin torque = D::zero_spin();
     Eigen::Array2d k = Eigen::Array2d::Zero();
-    for (std::int32_t a = as_j_start[p]; a < as_j_start[p + 1]; ++a) {
-      const std::int32_t c = pairs_as_j[a];
-      if (pairs[c].normal_force < 0.0) continue;
-      force -= results[c].force;
-      torque += results[c].torque_j;
-      k += pair_stiffness;
-    }
-    for (std::int32_t c = as_i_start[p]; c < as_i_start[p + 1]; ++c) {
-      if (pairs[c].normal_force < 0.0) continue;
-      force += results[c].force;
-      torque += results[c].torque_i;
-      k += pair_stiffness;
+    if constexpr (gather) {
+      for (std::int32_t a = as_j_start[p]; a < as_j_start[p + 1]; ++a) {
+        const std::int32_t c = pairs_as_j[a];
+        if (pairs[c].normal_force < 0.0) continue;
+        force -= results[c].force;
+        torque += results[c].torque_j;
+        k += pair_stiffness;
+      }
+      for (std::int32_t c = as_i_start[p]; c < as_i_start[p + 1]; ++c) {
+        if (pairs[c].normal_force < 0.0) continue;
+        force += results[c].force;
+        torque += results[c].torque_i;
+        k += pair_stiffness;
+      }
+    } else {  // the pair pass scattered into the accumulators already
+      force = accumulated_force[p];
+      torque = accumulated_torque[p];
+      k = accumulated_stiffness[p];
+      accumulated_force[p].setZero();
+      accumulated_torque[p] = D::zero_spin();
+      accumulated_stiffness[p] = Eigen::Array2d::Zero();
     }
     for (std::int32_t a = wall_start[p]; a < wall_start[p + 1]; ++a) {
       WallContact<dim>& c = wall_contacts[a];
@@ -357,8 +386,10 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
   const std::size_t pair_count = pairs_.size();
   const int threads = settings_.threads;
   if (threads <= 1) {
-    compute_pair_forces(0, pair_count);
-    gather_and_integrate(0, n, measure, m, moved_far);
+    // The same sums in the same order as the parallel passes, without the
+    // per-pair buffer: the pairs add straight into the particles' accumulators.
+    compute_pair_forces<true>(0, pair_count);
+    gather_and_integrate<false>(0, n, measure, m, moved_far);
   } else {
     // Blocks of fixed size, handed out in any order: every block's result is
     // the same whichever thread takes it.
@@ -370,14 +401,14 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
 #pragma omp for schedule(dynamic, 1)
       for (std::int64_t b = 0; b < pair_blocks; ++b) {
         const auto first = static_cast<std::size_t>(b) * pair_block;
-        compute_pair_forces(first, std::min(pair_count, first + pair_block));
+        compute_pair_forces<false>(first, std::min(pair_count, first + pair_block));
       }
       StepMeasures local;
       bool local_moved = false;
 #pragma omp for schedule(dynamic, 1) nowait
       for (std::int64_t b = 0; b < particle_blocks; ++b) {
         const auto first = static_cast<std::size_t>(b) * particle_block;
-        gather_and_integrate(first, std::min(n, first + particle_block), measure, local, local_moved);
+        gather_and_integrate<true>(first, std::min(n, first + particle_block), measure, local, local_moved);
       }
 #pragma omp critical(diefill_dem_step_measures)
       {

@@ -94,7 +94,9 @@ class Simulation {
   void rebuild_neighbours();
   void build_gather_index();
   struct StepMeasures;
+  template <bool scatter>
   void compute_pair_forces(std::size_t begin, std::size_t end);
+  template <bool gather>
   void gather_and_integrate(std::size_t begin, std::size_t end, bool measure, StepMeasures& m, bool& moved_far);
   StepMeasures forces_and_integrate(bool measure);
   void check_leaks(bool full) const;
@@ -133,6 +135,9 @@ class Simulation {
   std::vector<PairResult> pair_results_;
   std::vector<std::int32_t> as_i_start_, as_j_start_, pairs_as_j_, wall_start_, gather_cursor_;
   std::vector<double> unbalanced_;  // |F_unbalanced| per particle, on measuring cycles
+  // One thread: per-particle stiffness sums of the current contacts (sum max(kn, ks), sum ks),
+  // accumulated with the forces in particles_.force and particles_.torque.
+  std::vector<Eigen::Array2d> stiffness_;
 
   double time_ = 0.0;
   long cycle_ = 0;

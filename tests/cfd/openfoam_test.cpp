@@ -198,33 +198,39 @@ Moments moments(const fs::path& dir, const std::string& time, const std::string&
   return m;
 }
 
+// Largest difference between a field of two cases at one time, and the largest magnitude in the first.
+std::pair<double, double> field_difference(const fs::path& a, const fs::path& b, const std::string& time,
+                                           const std::string& field, size_t cells) {
+  const std::vector<double> x = read_scalar_field(a / time / field, cells), y = read_scalar_field(b / time / field, cells);
+  double diff = 0.0, scale = 0.0;
+  for (size_t i = 0; i < cells; ++i) diff = std::max(diff, std::abs(x[i] - y[i])), scale = std::max(scale, std::abs(x[i]));
+  return {diff, scale};
+}
+
 TEST(OpenFoamParallel, SerialAndTwoProcessRunsAgree) {
-  // interfoam on ci-small, serial and decomposed on 2 processes. The two
-  // differ only by the linear solvers' tolerance (1e-8, the preconditioner
-  // differs per subdomain). Before the powder lands (the first written time)
-  // that difference stays small: max |d alpha| < 1e-3. After impact the
-  // splashing flow amplifies it (measured: O(1) locally by 0.5 s, as any
-  // chaotic flow does), so at the end time the comparison is of what the
-  // solver tolerance still decides: the powder's volume (to 1e-5, both
-  // conserve it) and its centre of mass (within one cell).
+  // interfoam on ci-small, serial and decomposed on 2 processes (the same
+  // written times). They differ only through the linear solvers' tolerance
+  // (1e-8; DIC preconditioning is per subdomain), which the flow carries
+  // along: measured max |d alpha| 1.3e-5 at 0.1 s and 3e-3 at the end (1 s),
+  // p_rgh 0.16% of its largest value. Allowed at the end time: 1e-2 in alpha,
+  // 0.5% in p_rgh, 1e-5 in the powder's volume and one cell in its centre of mass.
   const fs::path serial = kRuns / "serial" / "interfoam", parallel = kRuns / "np2" / "interfoam";
   REQUIRE_RUN(serial);
   REQUIRE_RUN(parallel);
   const std::vector<std::string> ts = time_folders(serial), tp = time_folders(parallel);
   ASSERT_EQ(ts, tp);
-  ASSERT_GE(ts.size(), 3u);
-  const std::vector<double> v = read_scalar_field(serial / "0" / "V");
-  const std::string early = ts[1];
-  const std::vector<double> a = read_scalar_field(serial / early / "alpha.powder", v.size());
-  const std::vector<double> b = read_scalar_field(parallel / early / "alpha.powder", v.size());
-  double max_diff = 0.0;
-  for (size_t i = 0; i < v.size(); ++i) max_diff = std::max(max_diff, std::abs(a[i] - b[i]));
-  const Moments ms = moments(serial, ts.back(), "alpha.powder"), mp = moments(parallel, tp.back(), "alpha.powder");
+  const size_t cells = read_scalar_field(serial / "0" / "V").size();
+  const std::string end = ts.back();
+  const auto [d_alpha, alpha_scale] = field_difference(serial, parallel, end, "alpha.powder", cells);
+  const auto [d_p, p_scale] = field_difference(serial, parallel, end, "p_rgh", cells);
+  const Moments ms = moments(serial, end, "alpha.powder"), mp = moments(parallel, end, "alpha.powder");
   const double cell = read_case_info(serial).thickness;  // one cell thick in 2D
-  std::printf("serial vs np 2: max |d alpha| %.3g at t = %s s; at t = %s s volume %.3g, centre of mass (%.3g, %.3g) m apart\n",
-              max_diff, early.c_str(), ts.back().c_str(), std::abs(ms.volume / mp.volume - 1.0), std::abs(ms.x - mp.x),
+  std::printf("serial vs np 2 at t = %s s: max |d alpha| %.3g, max |d p_rgh| %.3g of %.4g Pa, volume %.3g, centre of "
+              "mass (%.3g, %.3g) m apart\n",
+              end.c_str(), d_alpha, d_p, p_scale, std::abs(ms.volume / mp.volume - 1.0), std::abs(ms.x - mp.x),
               std::abs(ms.y - mp.y));
-  EXPECT_LT(max_diff, 1e-3);
+  EXPECT_LT(d_alpha, 1e-2 * alpha_scale);
+  EXPECT_LT(d_p, 5e-3 * p_scale);
   EXPECT_NEAR(ms.volume / mp.volume, 1.0, 1e-5);
   EXPECT_LT(std::abs(ms.x - mp.x), cell);
   EXPECT_LT(std::abs(ms.y - mp.y), cell);

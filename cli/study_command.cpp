@@ -1,0 +1,164 @@
+// diefill study STUDY: the whole study end to end. DEM, the CFD models the
+// study names, the comparison for each, the plots and the report; a stage
+// whose output is newer than its inputs (the same resolved study, no upstream
+// stage run again) is skipped unless --force.
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "cfd_cases/runner.hpp"
+#include "cli/commands.hpp"
+#include "compare/run.hpp"
+#include "dem/io/run.hpp"
+#include "io/atomic_write.hpp"
+
+namespace diefill::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct StudyCommandOptions {
+  StudyOptions study;
+  bool force = false;
+  bool quiet = false;
+};
+
+// Marks a stage done for one version of the study; a later run with the same
+// study and nothing upstream rerun skips it.
+class Stages {
+ public:
+  Stages(fs::path dir, std::string fingerprint) : dir_(std::move(dir)), fingerprint_(std::move(fingerprint)) {
+    fs::create_directories(dir_);
+  }
+  bool up_to_date(const std::string& name) const {
+    std::ifstream in(dir_ / (name + ".done"));
+    std::stringstream s;
+    s << in.rdbuf();
+    return in && s.str() == fingerprint_;
+  }
+  void done(const std::string& name) const { io::write_file_atomically(dir_ / (name + ".done"), fingerprint_); }
+
+ private:
+  fs::path dir_;
+  std::string fingerprint_;
+};
+
+int run_script(const std::string& command) {
+  const int status = std::system(command.c_str());
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+}
+
+std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+
+}  // namespace
+
+Command add_study_command(CLI::App& app) {
+  auto options = std::make_shared<StudyCommandOptions>();
+  CLI::App* sub = app.add_subcommand("study", "Run a whole study: DEM, CFD models, comparison, plots and the report");
+  options->study.add_to(*sub);
+  sub->add_flag("--force", options->force, "Run every stage, even those whose output is up to date");
+  sub->add_flag("--quiet", options->quiet, "No progress lines");
+  return {sub, [options] {
+            using Clock = std::chrono::steady_clock;
+            const auto start = Clock::now();
+            const Study study = options->study.load();
+            const fs::path out = fs::path("out") / study.name;
+            const std::string resolved = to_toml(study);
+            fs::create_directories(out / "plots");
+            io::write_file_atomically(out / "study.toml", resolved);
+            const Stages stages(out / ".stages", std::to_string(std::hash<std::string>{}(resolved)));
+            const fs::path scripts = fs::path(DIEFILL_SOURCE_DIR) / "scripts";
+            const fs::path report = fs::path(DIEFILL_SOURCE_DIR) / "report";
+
+            nlohmann::json record{{"study", study.name}, {"stages", nlohmann::json::array()}};
+            bool upstream_ran = options->force;
+            // Runs a stage unless it is up to date; `always_after_upstream`: a downstream stage.
+            auto stage = [&](const std::string& name, const std::function<void()>& body) {
+              if (!upstream_ran && stages.up_to_date(name)) {
+                fmt::print("== {}: up to date, skipped (--force runs it)\n", name);
+                record["stages"].push_back({{"name", name}, {"status", "skipped, up to date"}});
+                return;
+              }
+              fmt::print("== {}\n", name);
+              std::fflush(stdout);
+              const auto t0 = Clock::now();
+              body();
+              const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+              stages.done(name);
+              upstream_ran = true;
+              record["stages"].push_back({{"name", name}, {"status", "ran"}, {"seconds", seconds}});
+            };
+
+            stage("dem", [&] {
+              dem::RunOptions run;
+              run.out_dir = out / "dem";
+              run.quiet = options->quiet;
+              const auto s = dem::run_study(study, run);
+              fmt::print("DEM: {} particles, {} cycles, t = {:.4g} s, {}; {:.1f} s\n", s.particles, s.cycles, s.time,
+                         s.end_reason, s.wall_seconds);
+            });
+            const bool dem_ran = upstream_ran;
+            for (const std::string& model : study.cfd.models) {
+              upstream_ran = options->force;  // CFD models do not depend on DEM
+              stage("cfd-" + model, [&] {
+                const cfd::CaseInfo info = cfd::write_case(study, model, out / "cfd" / model, {1});
+                cfd::RunOptions run;
+                run.quiet = options->quiet;
+                const cfd::RunSummary s = cfd::run_case(info, run);
+                fmt::print("CFD {}: t = {} s, {:.1f} s\n", model, s.last_time, s.wall_seconds);
+              });
+              upstream_ran = upstream_ran || dem_ran;
+              stage("compare-" + model, [&] {
+                compare::CompareOptions o;
+                o.model = model;
+                compare::run_compare(study, o);
+                fmt::print("compare {}: {}\n", model, (out / "compare" / model).string());
+              });
+            }
+            upstream_ran = true;  // plots and report are cheap: always redrawn
+            stage("plots", [&] {
+              const std::string py = "/usr/bin/python3 ";
+              int failures = run_script(py + quoted(scripts / "plot_die.py") + " " + quoted(out / "study.toml") + " -o " +
+                                        quoted(out / "plots" / "die") + " >/dev/null");
+              failures += run_script(py + quoted(scripts / "plot_dem_measurements.py") + " " + quoted(out / "dem") +
+                                     " -o " + quoted(out / "plots") + " >/dev/null");
+              // DEM snapshots at a few times, like the reference study's figures 19-25.
+              std::vector<fs::path> frames;
+              for (const auto& e : fs::directory_iterator(out / "dem" / "frames")) frames.push_back(e.path());
+              std::sort(frames.begin(), frames.end());
+              for (size_t k : {frames.size() / 4, frames.size() / 2, frames.size() - 1}) {
+                if (frames.empty()) break;
+                failures += run_script(py + quoted(scripts / "plot_dem_snapshot.py") + " " + quoted(frames[k]) + " -o " +
+                                       quoted(out / "plots" / fmt::format("dem_snapshot_{:06d}.png", k)) + " >/dev/null");
+              }
+              for (const std::string& model : study.cfd.models) {
+                const fs::path c = out / "compare" / model;
+                for (const char* script : {"plot_compare_fields.py", "plot_profiles.py", "plot_fill_history.py",
+                                           "plot_cfd_snapshots.py"}) {
+                  failures += run_script(py + quoted(scripts / script) + " " + quoted(c) + " -o " + quoted(out / "plots") +
+                                         " >/dev/null");
+                }
+              }
+              if (failures) throw std::runtime_error(fmt::format("{} plot script(s) failed; see their messages above.", failures));
+            });
+            record["total_seconds"] = std::chrono::duration<double>(Clock::now() - start).count();
+            io::write_file_atomically(out / "study.json", record.dump(2) + "\n");
+            stage("report", [&] {
+              if (run_script("/usr/bin/python3 " + quoted(report / "make_report.py") + " " + quoted(out) + " >/dev/null") != 0) {
+                throw std::runtime_error("the report generator failed; see its message above.");
+              }
+            });
+            fmt::print("\nStudy {} done in {:.1f} s. Report: {}\n", study.name,
+                       std::chrono::duration<double>(Clock::now() - start).count(), (out / "report" / "index.html").string());
+            return 0;
+          }};
+}
+
+}  // namespace diefill::cli

@@ -1,0 +1,106 @@
+#include "compare/series.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "compare/cell_mapping.hpp"
+#include "io/hdf5.hpp"
+
+namespace diefill::compare {
+
+namespace fs = std::filesystem;
+
+void write_series(const fs::path& path, const Study& study, const fs::path& dem_dir, const fs::path& cfd_case,
+                  const CfdPhases& phases, const geometry::UniformGrid& grid, const std::vector<double>& inside) {
+  const size_t cells = static_cast<size_t>(grid.cell_count()), regions = study.die.regions.size();
+  // Each region's area of die per grid cell, to average fields over regions.
+  std::vector<std::vector<double>> region_weight(regions, std::vector<double>(cells, 0.0));
+  for (size_t r = 0; r < regions; ++r) {
+    for (int j = 0; j < grid.ny; ++j) {
+      for (int i = 0; i < grid.nx; ++i) {
+        const size_t c = static_cast<size_t>(grid.index(i, j));
+        region_weight[r][c] = geometry::overlap_area(grid.cell(i, j), study.die.regions[r].box) * inside[c];
+      }
+    }
+  }
+
+  const CfdResult first = read_openfoam_case(cfd_case, 0.0);
+  const CellMapping mapping(first.cells, grid);
+  std::vector<double> cfd_times, alpha_all, pressure_all, velocity_all, cfd_region_fraction;
+  for (double t : first.times) {
+    const CfdResult cfd = read_openfoam_case(cfd_case, t);
+    if (cfd.cells.size() != first.cells.size() || !cfd.scalars.count(phases.powder_field)) continue;
+    cfd_times.push_back(cfd.time);
+    const auto alpha = mapping.apply(cfd.scalars.at(phases.powder_field));
+    const auto p = cfd.scalars.count("p") ? mapping.apply(cfd.scalars.at("p")) : std::vector<double>(cells, NAN);
+    std::vector<double> ux(cfd.cells.size(), NAN), uy(cfd.cells.size(), NAN);
+    const std::string u_name = cfd.vectors.count("U." + phases.powder_field.substr(6)) ? "U." + phases.powder_field.substr(6) : "U";
+    if (auto it = cfd.vectors.find(u_name); it != cfd.vectors.end()) {
+      for (size_t c = 0; c < ux.size(); ++c) {
+        ux[c] = it->second[c].x();
+        uy[c] = it->second[c].y();
+      }
+    }
+    const auto mx = mapping.apply(ux), my = mapping.apply(uy);
+    for (size_t c = 0; c < cells; ++c) {
+      const bool in = inside[c] > 0.0;
+      alpha_all.push_back(in ? alpha[c] : NAN);
+      pressure_all.push_back(in ? p[c] : NAN);
+      velocity_all.push_back(in ? mx[c] : NAN);
+      velocity_all.push_back(in ? my[c] : NAN);
+    }
+    // Region solid fraction by CFD: the powder's volume fraction times its packing.
+    const double packing = phases.powder_field == "alpha.powder" ? study.cfd.bulk_packing : 1.0;
+    for (size_t r = 0; r < regions; ++r) {
+      double sum = 0.0, weight = 0.0;
+      for (size_t c = 0; c < cells; ++c) {
+        if (region_weight[r][c] > 0.0 && std::isfinite(alpha[c])) {
+          sum += region_weight[r][c] * alpha[c] * packing;
+          weight += region_weight[r][c];
+        }
+      }
+      cfd_region_fraction.push_back(weight > 0.0 ? sum / weight : NAN);
+    }
+  }
+
+  std::vector<fs::path> frames;
+  if (fs::is_directory(dem_dir / "frames")) {
+    for (const auto& e : fs::directory_iterator(dem_dir / "frames")) {
+      if (e.path().extension() == ".h5" && e.path().filename().string().starts_with("frame_")) frames.push_back(e.path());
+    }
+  }
+  std::sort(frames.begin(), frames.end());
+  std::vector<double> dem_times, dem_region_fraction, dem_region_empty;
+  for (const fs::path& frame : frames) {
+    const io::Hdf5File f = io::Hdf5File::open_read(frame);
+    if (!f.exists("regions/solid_fraction")) continue;
+    const auto solid = f.read_doubles("regions/solid_fraction");
+    const auto empty = f.read_doubles("regions/empty_fraction");
+    if (solid.size() != regions) continue;
+    dem_times.push_back(f.double_attribute("/", "time"));
+    dem_region_fraction.insert(dem_region_fraction.end(), solid.begin(), solid.end());
+    dem_region_empty.insert(dem_region_empty.end(), empty.begin(), empty.end());
+  }
+
+  std::string names;
+  for (const Region& r : study.die.regions) names += (names.empty() ? "" : ",") + r.name;
+  const hsize_t nt = cfd_times.size(), nf = dem_times.size(), ny = static_cast<hsize_t>(grid.ny),
+                nx = static_cast<hsize_t>(grid.nx), nr = regions;
+  io::write_hdf5_atomically(path, [&](io::Hdf5File& h5) {
+    h5.set_attribute("/", "format", std::string("diefill-compare-series-1"));
+    h5.set_attribute("/", "region_names", names);
+    h5.set_attribute("grid", "spacing", grid.spacing);
+    h5.set_attribute("grid", "origin_x", grid.origin.x());
+    h5.set_attribute("grid", "origin_y", grid.origin.y());
+    h5.write("cfd/time", cfd_times);
+    h5.write("cfd/alpha", alpha_all, {nt, ny, nx});
+    h5.write("cfd/p", pressure_all, {nt, ny, nx});
+    h5.write("cfd/velocity", velocity_all, {nt, ny, nx, 2});
+    h5.write("cfd/region_solid_fraction", cfd_region_fraction, {nt, nr});
+    h5.write("dem/time", dem_times);
+    h5.write("dem/region_solid_fraction", dem_region_fraction, {nf, nr});
+    h5.write("dem/region_empty_fraction", dem_region_empty, {nf, nr});
+  });
+}
+
+}  // namespace diefill::compare

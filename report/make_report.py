@@ -1,0 +1,188 @@
+#!/usr/bin/python3
+"""Writes the study report, out/STUDY/report/index.html: the study's
+parameters, every plot, the metrics, run times and particle counts, and a
+comparison that states from the metrics which conclusions of the reference
+study hold. Every number in the text comes from the results.
+
+    report/make_report.py out/STUDY
+"""
+import html
+import json
+import shutil
+import sys
+import tomllib
+from pathlib import Path
+
+TEMPLATE = Path(__file__).with_name("template.html")
+
+
+def load_json(path):
+    return json.loads(path.read_text()) if path.exists() else None
+
+
+def fmt(value, digits=3):
+    if value is None:
+        return "n/a"
+    if isinstance(value, float):
+        return f"{value:.{digits}g}"
+    return html.escape(str(value))
+
+
+def table(rows, header=None):
+    out = ["<table>"]
+    if header:
+        out.append("<tr>" + "".join(f"<th>{html.escape(h)}</th>" for h in header) + "</tr>")
+    for row in rows:
+        out.append("<tr>" + "".join(f"<td>{cell}</td>" for cell in row) + "</tr>")
+    out.append("</table>")
+    return "\n".join(out)
+
+
+def figure(report_dir, source, caption):
+    """Copies a PNG into the report's figures/ and returns its <figure>."""
+    if not source.exists():
+        return ""
+    target = report_dir / "figures" / source.name
+    target.parent.mkdir(parents=True, exist_ok=True)
+    shutil.copyfile(source, target)
+    return (f'<figure><img src="figures/{html.escape(source.name)}" alt="{html.escape(caption)}">'
+            f"<figcaption>{html.escape(caption)}</figcaption></figure>")
+
+
+def parameters(study):
+    p, d, c = study["powder"], study["dem"], study["cfd"]
+    fill = p["fill"]
+    count = fill.get("count", f"packing {fill.get('packing')}")
+    damping = p["damping"]
+    damping_text = (f"local, coefficient {damping['coefficient']}" if damping["model"] == "local"
+                    else f"viscous, restitution {damping['restitution']}")
+    rows = [
+        ("particles", fmt(count)), ("radius", f"{p['radius_min'] * 1e3:g} to {p['radius_max'] * 1e3:g} mm"),
+        ("solid density", f"{p['density']:g} kg/m^3"), ("kn, ks (particle)", f"{p['kn']:g}, {p['ks']:g} N/m"),
+        ("kn, ks (wall)", f"{p['kn_wall']:g}, {p['ks_wall']:g} N/m"),
+        ("friction particle / wall", f"{p['friction']:g} / {p['wall_friction']:g}"), ("damping", damping_text),
+        ("DEM time step", f"fixed {d['time_step']['fixed']:g} s for {d['time_step']['fixed_cycles']} cycles, then "
+                          f"{d['time_step']['safety']:g} x critical"),
+        ("CFD models", ", ".join(c["models"])), ("CFD cell size", f"{c['cell_size']:g} m"),
+        ("CFD end time", f"{c['end_time']:g} s"),
+    ]
+    return table([(html.escape(k), v) for k, v in rows], ["parameter", "value"])
+
+
+def conclusions(metrics_by_model, dem_summary):
+    """Sentences stating, from the metrics, which of the reference study's conclusions hold."""
+    out = []
+    for model, m in metrics_by_model.items():
+        fluct = m.get("dem_fluctuations") or []
+        cv_small = fluct[0]["cv"] if fluct else None
+        cv_large = fluct[-1]["cv"] if fluct else None
+        cfd_cv = m.get("cfd_alpha_cv")
+        holds = cv_small is not None and cfd_cv is not None and cv_small > 2 * cfd_cv
+        out.append(
+            f"<li><b>Density fluctuations ({html.escape(model)}).</b> The DEM solid fraction varies from cell to "
+            f"cell with a coefficient of variation of {fmt(cv_small)} at {fmt(fluct[0]['length'] if fluct else None)} m "
+            f"cells, falling to {fmt(cv_large)} at {fmt(fluct[-1]['length'] if fluct else None)} m; the CFD powder "
+            f"fraction varies by {fmt(cfd_cv)} over its packed cells. The reference study's conclusion that a "
+            f"continuum gives no density fluctuations <b>{'holds' if holds else 'does not hold here'}</b>.</li>")
+        jd, jc = m["profile"]["janssen_dem"], m["profile"]["janssen_cfd"]
+        arching = jd["k_mu"] is not None and jc["k_mu"] is not None and jd["k_mu"] > jc["k_mu"]
+        out.append(
+            f"<li><b>Pressure ({html.escape(model)}).</b> Fitted Janssen coefficients K&middot;mu_w: DEM {fmt(jd['k_mu'])} "
+            f"(stress saturating below {fmt(jd['saturation_depth'])} m), CFD {fmt(jc['k_mu'])}. "
+            f"{'The particles carry part of their weight on the walls (arching), which the continuum pressure does not show.' if arching else 'The two pressure pictures carry the weight alike here.'}"
+            f" Density correlation between the methods {fmt(m['density_correlation'])}, RMS difference "
+            f"{fmt(m['density_rms_difference'])} kg/m^3.</li>")
+        e = m["empty_share"]
+        out.append(
+            f"<li><b>Cavities ({html.escape(model)}).</b> Share of the die left empty: DEM {fmt(e['dem'])}, CFD "
+            f"{fmt(e['cfd'])}.</li>")
+    if "interfoam" in metrics_by_model and "kinetic" in metrics_by_model:
+        a, b = metrics_by_model["interfoam"], metrics_by_model["kinetic"]
+        out.append(
+            f"<li><b>What the granular continuum changes.</b> Against DEM, the density correlation is "
+            f"{fmt(a['density_correlation'])} for the heavy fluid (interfoam) and {fmt(b['density_correlation'])} for "
+            f"kinetic theory; the RMS density difference {fmt(a['density_rms_difference'])} and "
+            f"{fmt(b['density_rms_difference'])} kg/m^3; the empty share {fmt(a['empty_share']['cfd'])} and "
+            f"{fmt(b['empty_share']['cfd'])}.</li>")
+    if dem_summary:
+        out.append(
+            f"<li><b>Computing cost.</b> DEM moved {fmt(dem_summary['particles'])} particles for "
+            f"{fmt(dem_summary['cycles'])} cycles to {fmt(dem_summary['time'])} s ({html.escape(dem_summary['end_reason'])}) "
+            f"in {fmt(dem_summary['wall_seconds_total'])} s of wall time.</li>")
+    return "<ul>" + "\n".join(out) + "</ul>"
+
+
+def main():
+    if len(sys.argv) != 2:
+        sys.exit(__doc__)
+    study_dir = Path(sys.argv[1])
+    report_dir = study_dir / "report"
+    report_dir.mkdir(parents=True, exist_ok=True)
+    plots = study_dir / "plots"
+    dem_summary = load_json(study_dir / "dem" / "summary.json")
+    run = load_json(study_dir / "study.json") or {}
+    compare_dir = study_dir / "compare"
+    metrics_by_model = {}
+    if compare_dir.exists():
+        for d in sorted(compare_dir.iterdir()):
+            m = load_json(d / "metrics.json")
+            if m:
+                metrics_by_model[d.name] = m
+    study_text = None
+    for source in [study_dir / "study.toml"]:
+        if source.exists():
+            study_text = source.read_text()
+    if study_text is None:
+        sys.exit(f"{study_dir}: no study.toml (the resolved study `diefill study` writes); run the study first.")
+    study = tomllib.loads(study_text)
+
+    sections = [f"<h1>{html.escape(study['study']['name'])}</h1>",
+                f"<p>{html.escape(study['study'].get('description', ''))}</p>",
+                "<h2>Study</h2>", parameters(study),
+                figure(report_dir, plots / "die.png", "The die: walls, open edges and vents, regions, fill region")]
+
+    runs = []
+    for stage in run.get("stages", []):
+        runs.append((html.escape(stage["name"]), fmt(stage.get("seconds")), html.escape(stage.get("status", ""))))
+    if runs:
+        sections += ["<h2>Run</h2>", table(runs, ["stage", "wall time (s)", "status"]),
+                     f"<p>Whole study: {fmt(run.get('total_seconds'))} s of wall time.</p>"]
+    if dem_summary:
+        sections.append(table([(k, fmt(dem_summary.get(k))) for k in
+                               ("particles", "cycles", "time", "end_reason", "frames", "wall_seconds_total",
+                                "particle_steps_per_second")], ["DEM", ""]))
+
+    sections.append("<h2>Comparison</h2>")
+    sections.append(conclusions(metrics_by_model, dem_summary))
+    for model, m in metrics_by_model.items():
+        rows = []
+        for name, r in m["regions"].items():
+            rows.append((html.escape(name), fmt(r["dem"]["fill_fraction"]), fmt(r["cfd"]["fill_fraction"]),
+                         fmt(r["dem"]["density_mean"], 4), fmt(r["dem"]["density_std"]),
+                         fmt(r["cfd"]["density_mean"], 4), fmt(r["cfd"]["density_std"])))
+        sections += [f"<h3>Metrics against {html.escape(model)}</h3>",
+                     table(rows, ["region", "fill DEM", "fill CFD", "density DEM mean", "DEM std", "density CFD mean",
+                                  "CFD std"]),
+                     figure(report_dir, plots / f"density_{model}.png", f"Density: CFD {model} against DEM"),
+                     figure(report_dir, plots / f"pressure_{model}.png", f"Pressure: CFD {model} against DEM mean stress"),
+                     figure(report_dir, plots / f"pressure_depth_{model}.png", "Pressure against depth"),
+                     figure(report_dir, plots / f"fill_history_{model}.png", "Fill history"),
+                     figure(report_dir, plots / f"cfd_snapshots_{model}.png", f"CFD {model} snapshots"),
+                     figure(report_dir, plots / f"cfd_pressure_{model}.png", f"CFD {model} final pressure")]
+
+    sections.append("<h2>DEM</h2>")
+    for png in sorted(plots.glob("dem_snapshot_*.png")):
+        sections.append(figure(report_dir, png, f"DEM snapshot {png.stem.split('_')[-1]}"))
+    sections += [figure(report_dir, plots / "dem_porosity.png", "Porosity in measurement circles"),
+                 figure(report_dir, plots / "dem_particle_history.png", "Particle histories")]
+
+    page = TEMPLATE.read_text().replace("@TITLE@", html.escape(study["study"]["name"])).replace(
+        "@BODY@", "\n".join(s for s in sections if s))
+    temporary = report_dir / "index.html.tmp"
+    temporary.write_text(page)
+    temporary.replace(report_dir / "index.html")
+    print(f"wrote {report_dir / 'index.html'}")
+
+
+if __name__ == "__main__":
+    main()
