@@ -81,7 +81,13 @@ CaseInfo write_case(const Study& study, const std::string& model_name, const fs:
   v["max_delta_t"] = number(setup.max_delta_t);
   v["write_control"] = fixed_step ? "runTime" : "adjustable";
   v["np"] = std::to_string(options.processors);
-  const Box& fill = study.cfd.start_region(study.powder.fill);
+  Box fill = study.cfd.start_region(study.powder.fill);
+  if (!study.cfd.fill_region && setup.start_solid_fraction > 0.0) {
+    // The top of the fill region (where the particles start too) holding the particles' solid area.
+    const double solid = study.powder.particle_count() * study.powder.mean_disk_area();
+    const double height = std::min(fill.height(), solid / (setup.start_solid_fraction * fill.width()));
+    fill.min.y() = fill.max.y() - height;
+  }
   v["fill_min_x"] = number(fill.min.x());
   v["fill_min_y"] = number(fill.min.y());
   v["fill_max_x"] = number(fill.max.x());

@@ -43,6 +43,7 @@ ModelSetup interfoam_setup(const Study& s) {
   m.max_courant = s.cfd.max_courant;
   m.max_delta_t = std::min(0.01, s.cfd.write_interval);
   m.powder_density = rho;
+  m.start_solid_fraction = s.cfd.bulk_packing;  // alpha = 1 is powder at its bulk packing
   return m;
 }
 
@@ -63,6 +64,7 @@ ModelSetup kinetic_setup(const Study& s) {
   m.variables["restitution"] = number(s.powder.damping.restitution);
   m.variables["friction_angle"] = "28.5";
   m.default_values = {"volScalarFieldValue alpha.particles 0", "volScalarFieldValue alpha.air 1"};
+  m.start_solid_fraction = alpha_start;
   m.fill_values = {fmt::format("volScalarFieldValue alpha.particles {}", number(alpha_start)),
                    fmt::format("volScalarFieldValue alpha.air {}", number(1.0 - alpha_start))};
   m.end_time = s.cfd.end_time;

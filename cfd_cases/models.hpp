@@ -21,6 +21,11 @@ struct ModelSetup {
   double max_courant = 0.5;
   double max_delta_t = 0.01;  // s
   double powder_density = 0.0;  // kg/m^3 of the phase that stands for the powder
+  // Solid fraction the powder phase starts with (0: the model does not stand
+  // for the particles' mass). The case starts its powder in the top part of the
+  // fill region that holds the particles' solid area at this fraction, so both
+  // methods fill the die with the same mass.
+  double start_solid_fraction = 0.0;
 };
 
 struct Model {

@@ -131,11 +131,13 @@ pid_t spawn(const fs::path& case_dir, const std::vector<std::string>& command, c
   for (std::string& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
 
+  // Absolute paths: the child changes into the case before it opens the log.
+  const fs::path dir = fs::absolute(case_dir), log_file = fs::absolute(log);
   const pid_t pid = fork();
   if (pid < 0) throw CfdRunError(fmt::format("cannot start {}: fork failed: {}.", command.front(), std::strerror(errno)));
   if (pid == 0) {
-    if (chdir(case_dir.c_str()) != 0) _exit(126);
-    FILE* out = std::fopen(log.c_str(), "w");
+    if (chdir(dir.c_str()) != 0) _exit(126);
+    FILE* out = std::fopen(log_file.c_str(), "w");
     if (!out) _exit(126);
     dup2(fileno(out), STDOUT_FILENO);
     dup2(fileno(out), STDERR_FILENO);

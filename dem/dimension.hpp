@@ -25,6 +25,8 @@ struct Dimension<2> {
   static double inertia(double mass, double radius) { return 0.5 * mass * radius * radius; }
 
   static Spin zero_spin() { return 0.0; }
+  // The point in the outline's plane (3D: the die is the outline extruded along z).
+  static Eigen::Vector2d in_plane(const Vec& x) { return x; }
   // omega x r for omega along z.
   static Vec spin_cross(Spin omega, const Vec& r) { return Vec(-omega * r.y(), omega * r.x()); }
   // r x f, the z component.
@@ -44,8 +46,7 @@ struct Dimension<2> {
   }
 };
 
-// 3D: spheres. Declared so the template stays honest about what 3D needs;
-// the solver is instantiated for 2D only until 3D walls exist.
+// 3D: spheres.
 template <>
 struct Dimension<3> {
   using Vec = Eigen::Vector3d;
@@ -57,6 +58,7 @@ struct Dimension<3> {
   static double inertia(double mass, double radius) { return 0.4 * mass * radius * radius; }
 
   static Spin zero_spin() { return Spin::Zero(); }
+  static Eigen::Vector2d in_plane(const Vec& x) { return x.head<2>(); }
   static Vec spin_cross(const Spin& omega, const Vec& r) { return omega.cross(r); }
   static Spin moment(const Vec& r, const Vec& f) { return r.cross(f); }
   static double squared_norm(const Spin& omega) { return omega.squaredNorm(); }

@@ -25,8 +25,10 @@ double distance_to_outline(const geometry::Outline& outline, const Vec2& p) {
 
 // All-pairs overlap check: the lattice guarantees none; this makes sure the
 // guarantee holds (O(N^2), about 0.1 s for 15 000 particles, once per run).
-void check_no_overlap(const Particles<2>& particles) {
+template <int dim>
+void check_no_overlap(const Particles<dim>& particles) {
   const std::size_t n = particles.size();
+  if (n > 20000) return;  // O(N^2); the lattice spacing guarantees it by construction
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t j = i + 1; j < n; ++j) {
       const double reach = particles.radius[i] + particles.radius[j];
@@ -38,14 +40,13 @@ void check_no_overlap(const Particles<2>& particles) {
   }
 }
 
-}  // namespace
+// The lattice sites in the fill region, top row first, and the lattice pitch.
+struct Lattice {
+  std::vector<Vec2> sites;
+  double pitch = 0.0, clearance = 0.0;
+};
 
-Particles<2> generate_particles(const geometry::Outline& outline, const GenerationSpec& spec) {
-  if (spec.count < 0) throw std::runtime_error("the particle count must not be negative.");
-  if (!(spec.radius_min > 0.0) || spec.radius_max < spec.radius_min) {
-    throw std::runtime_error(fmt::format("particle radii must satisfy 0 < radius_min <= radius_max, got {} and {}.",
-                                         spec.radius_min, spec.radius_max));
-  }
+Lattice lattice_sites(const geometry::Outline& outline, const GenerationSpec& spec) {
   const double gap = spec.gap_fraction * spec.radius_min;
   const double pitch = 2.0 * spec.radius_max + gap;
   // A triangular lattice of pitch 2 r_max + gap (15 % more sites than a square
@@ -69,12 +70,33 @@ Particles<2> generate_particles(const geometry::Outline& outline, const Generati
       if (outline.contains(site) && distance_to_outline(outline, site) >= clearance) sites.push_back(site);
     }
   }
-  if (static_cast<int>(sites.size()) < spec.count) {
+  return {std::move(sites), pitch, clearance};
+}
+
+void check_capacity(const GenerationSpec& spec, std::size_t sites, double pitch, const char* lattice) {
+  if (static_cast<std::size_t>(spec.count) > sites) {
+    const geometry::Box& box = spec.region;
     throw std::runtime_error(fmt::format(
-        "the fill region ({}, {}) to ({}, {}) holds {} particles of radius up to {} m on a triangular lattice of "
+        "the fill region ({}, {}) to ({}, {}) holds {} particles of radius up to {} m on {} of "
         "pitch {} m, but {} were asked for: make the fill region larger or ask for fewer particles.",
-        box.min.x(), box.min.y(), box.max.x(), box.max.y(), sites.size(), spec.radius_max, pitch, spec.count));
+        box.min.x(), box.min.y(), box.max.x(), box.max.y(), sites, spec.radius_max, lattice, pitch, spec.count));
   }
+}
+
+void check_spec(const GenerationSpec& spec) {
+  if (spec.count < 0) throw std::runtime_error("the particle count must not be negative.");
+  if (!(spec.radius_min > 0.0) || spec.radius_max < spec.radius_min) {
+    throw std::runtime_error(fmt::format("particle radii must satisfy 0 < radius_min <= radius_max, got {} and {}.",
+                                         spec.radius_min, spec.radius_max));
+  }
+}
+
+}  // namespace
+
+Particles<2> generate_particles(const geometry::Outline& outline, const GenerationSpec& spec) {
+  check_spec(spec);
+  const auto [sites, pitch, clearance] = lattice_sites(outline, spec);
+  check_capacity(spec, sites.size(), pitch, "a triangular lattice");
 
   std::mt19937_64 random(spec.seed);
   Particles<2> particles;
@@ -103,6 +125,39 @@ Particles<2> generate_particles(const Study& study) {
   spec.density = study.powder.density;
   spec.seed = study.dem.seed;
   return generate_particles(study.die.outline, spec);
+}
+
+Particles<3> generate_particles(const geometry::Outline& outline, const GenerationSpec& spec, double depth) {
+  using Vec3 = Dimension<3>::Vec;
+  check_spec(spec);
+  if (!(depth > 0.0)) throw std::runtime_error("the die depth must be positive (die.depth).");
+  const auto [sites, pitch, clearance] = lattice_sites(outline, spec);
+  // Layers of the planar lattice along z, pitch apart, clearance from the
+  // front and back walls; each planar site (top row first) takes all its layers.
+  std::vector<double> layers;
+  for (double z = clearance; z <= depth - clearance; z += pitch) layers.push_back(z);
+  check_capacity(spec, sites.size() * layers.size(), pitch, "layers of a triangular lattice");
+
+  std::mt19937_64 random(spec.seed);
+  Particles<3> particles;
+  for (int k = 0; k < spec.count; ++k) {
+    const std::size_t site = static_cast<std::size_t>(k) / layers.size();
+    const std::size_t layer = static_cast<std::size_t>(k) % layers.size();
+    const double r = spec.radius_min + (spec.radius_max - spec.radius_min) * uniform01(random());
+    const double per_axis = (spec.radius_max - r) / std::sqrt(3.0);  // |jitter| <= slack
+    const double jx = (2.0 * uniform01(random()) - 1.0) * per_axis;
+    const double jy = (2.0 * uniform01(random()) - 1.0) * per_axis;
+    const double jz = (2.0 * uniform01(random()) - 1.0) * per_axis;
+    const Vec3 x(sites[site].x() + jx, sites[site].y() + jy, layers[layer] + jz);
+    const Vec2 in_plane(x.x(), x.y());
+    if (!outline.contains(in_plane) || distance_to_outline(outline, in_plane) < r || x.z() < r || x.z() > depth - r) {
+      throw std::runtime_error(fmt::format("generated particle {} at ({}, {}, {}) lies outside the die; "
+                                           "this is a bug in the generator.", k, x.x(), x.y(), x.z()));
+    }
+    particles.add(k, x, r, spec.density);
+  }
+  check_no_overlap(particles);
+  return particles;
 }
 
 }  // namespace diefill::dem

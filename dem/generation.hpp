@@ -26,6 +26,10 @@ struct GenerationSpec {
 // outside the outline or overlap another.
 Particles<2> generate_particles(const geometry::Outline& outline, const GenerationSpec& spec);
 
+// 3D: the same planar lattice in layers along z over the die's depth (the
+// outline extruded over z in [0, depth]), kept clear of the front and back.
+Particles<3> generate_particles(const geometry::Outline& outline, const GenerationSpec& spec, double depth);
+
 // The study's fill: study.powder.particle_count() particles, seed study.dem.seed.
 Particles<2> generate_particles(const Study& study);
 

@@ -111,5 +111,6 @@ void NeighbourList<dim>::rebuild(const std::vector<Vec>& position, const std::ve
 }
 
 template class NeighbourList<2>;
+template class NeighbourList<3>;
 
 }  // namespace diefill::dem

@@ -33,5 +33,6 @@ class NeighbourList {
 };
 
 extern template class NeighbourList<2>;
+extern template class NeighbourList<3>;
 
 }  // namespace diefill::dem

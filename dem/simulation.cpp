@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <omp.h>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -147,7 +148,7 @@ void Simulation<dim>::rebuild_neighbours() {
     const auto& edges = outline_->edges();
     for (std::int32_t p = 0; p < n; ++p) {
       for (std::size_t e = 0; e < edges.size(); ++e) {
-        if (distance_to_segment(x[p], edges[e].a, edges[e].b) <= skin) {
+        if (distance_to_segment(Dimension<dim>::in_plane(x[p]), edges[e].a, edges[e].b) <= skin) {
           leak_candidates_.push_back({p, static_cast<std::int32_t>(e)});
         }
       }
@@ -391,25 +392,17 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
     compute_pair_forces<true>(0, pair_count);
     gather_and_integrate<false>(0, n, measure, m, moved_far);
   } else {
-    // Blocks of fixed size, handed out in any order: every block's result is
-    // the same whichever thread takes it.
-    constexpr std::size_t pair_block = 1024, particle_block = 256;
-    const auto pair_blocks = static_cast<std::int64_t>((pair_count + pair_block - 1) / pair_block);
-    const auto particle_blocks = static_cast<std::int64_t>((n + particle_block - 1) / particle_block);
+    // Each thread takes an equal contiguous share of the pairs, then of the
+    // particles; a share's result does not depend on which thread computes it.
 #pragma omp parallel num_threads(threads)
     {
-#pragma omp for schedule(dynamic, 1)
-      for (std::int64_t b = 0; b < pair_blocks; ++b) {
-        const auto first = static_cast<std::size_t>(b) * pair_block;
-        compute_pair_forces<false>(first, std::min(pair_count, first + pair_block));
-      }
+      const auto t = static_cast<std::size_t>(omp_get_thread_num());
+      const auto count = static_cast<std::size_t>(omp_get_num_threads());
+      compute_pair_forces<false>(pair_count * t / count, pair_count * (t + 1) / count);
+#pragma omp barrier
       StepMeasures local;
       bool local_moved = false;
-#pragma omp for schedule(dynamic, 1) nowait
-      for (std::int64_t b = 0; b < particle_blocks; ++b) {
-        const auto first = static_cast<std::size_t>(b) * particle_block;
-        gather_and_integrate<true>(first, std::min(n, first + particle_block), measure, local, local_moved);
-      }
+      gather_and_integrate<true>(n * t / count, n * (t + 1) / count, measure, local, local_moved);
 #pragma omp critical(diefill_dem_step_measures)
       {
         moved_far = moved_far || local_moved;
@@ -531,7 +524,7 @@ void Simulation<dim>::check_leaks(bool full) const {
     for (std::size_t p = 0; p < particles_.size(); ++p) {
       const bool finite = x[p].allFinite() && particles_.velocity[p].allFinite() &&
                           Dimension<dim>::finite(particles_.spin[p]);
-      if (!finite || (outline_ && !outline_->contains(x[p]))) report_escape(p);
+      if (!finite || (outline_ && !outline_->contains(Dimension<dim>::in_plane(x[p])))) report_escape(p);
     }
     return;
   }
@@ -539,7 +532,7 @@ void Simulation<dim>::check_leaks(bool full) const {
   const auto& edges = outline_->edges();
   for (const EdgeCandidate& c : leak_candidates_) {
     const auto& e = edges[static_cast<std::size_t>(c.edge)];
-    const Vec& p = x[static_cast<std::size_t>(c.particle)];
+    const Eigen::Vector2d p = Dimension<dim>::in_plane(x[static_cast<std::size_t>(c.particle)]);
     // Behind the edge's line: look closer (a reflex corner may still be inside).
     if ((p - e.a).dot(e.inward_normal) < 0.0 && !outline_->contains(p)) {
       report_escape(static_cast<std::size_t>(c.particle));
@@ -563,7 +556,7 @@ void Simulation<dim>::report_escape(std::size_t p) const {
     const geometry::Edge* nearest = nullptr;
     double best = std::numeric_limits<double>::infinity();
     for (const auto& e : outline_->edges()) {
-      const double d = distance_to_segment(x, e.a, e.b);
+      const double d = distance_to_segment(Dimension<dim>::in_plane(x), e.a, e.b);
       if (d < best) best = d, nearest = &e;
     }
     if (nearest) {
@@ -757,5 +750,6 @@ void Simulation<dim>::restore(const SimulationState<dim>& state) {
 }
 
 template class Simulation<2>;
+template class Simulation<3>;
 
 }  // namespace diefill::dem

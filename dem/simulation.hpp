@@ -148,5 +148,6 @@ class Simulation {
 };
 
 extern template class Simulation<2>;
+extern template class Simulation<3>;
 
 }  // namespace diefill::dem

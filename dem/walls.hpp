@@ -46,11 +46,11 @@ struct WallProximity2 {
   Dimension<2>::Vec normal = Dimension<2>::Vec::Zero();  // unit, from the wall toward the centre
 };
 
-// The nearest feature of `wall` to `centre` under the five-region rule;
-// `walls` is the list `wall` belongs to (to look up neighbours).
-inline WallProximity2 wall_proximity(const Wall<2>& wall, const std::vector<Wall<2>>& walls,
-                                     const Dimension<2>::Vec& centre) {
-  using Vec = Dimension<2>::Vec;
+// The five-region rule for a segment a-b in the xy plane (a Wall<2>, or the
+// outline edge of a Wall<3> face), `walls` the list it belongs to.
+template <typename W>
+inline WallProximity2 segment_proximity(const W& wall, const std::vector<W>& walls, const Eigen::Vector2d& centre) {
+  using Vec = Eigen::Vector2d;
   const Vec ab = wall.b - wall.a;
   const double t = (centre - wall.a).dot(ab) / ab.squaredNorm();
   WallProximity2 result;
@@ -69,7 +69,7 @@ inline WallProximity2 wall_proximity(const Wall<2>& wall, const std::vector<Wall
   // (collinear split edges, reflex corners).
   const int neighbour = at_a ? wall.neighbour_a : wall.neighbour_b;
   if (neighbour >= 0) {
-    const Wall<2>& other = walls[static_cast<std::size_t>(neighbour)];
+    const W& other = walls[static_cast<std::size_t>(neighbour)];
     const Vec oab = other.b - other.a;
     const double ot = (centre - other.a).dot(oab) / oab.squaredNorm();
     if (ot > 0.0 && ot < 1.0) return result;
@@ -80,6 +80,13 @@ inline WallProximity2 wall_proximity(const Wall<2>& wall, const std::vector<Wall
   result.found = true;
   result.normal = d / result.distance;
   return result;
+}
+
+// The nearest feature of `wall` to `centre` under the five-region rule;
+// `walls` is the list `wall` belongs to (to look up neighbours).
+inline WallProximity2 wall_proximity(const Wall<2>& wall, const std::vector<Wall<2>>& walls,
+                                     const Dimension<2>::Vec& centre) {
+  return segment_proximity(wall, walls, centre);
 }
 
 // Distance from a point to a segment (no ownership rules): for candidate lists.
@@ -102,6 +109,92 @@ inline double wall_distance(const Wall<2>& wall, const Dimension<2>::Vec& centre
 inline void move_wall(Wall<2>& wall, double dt) {
   wall.a += wall.velocity * dt;
   wall.b += wall.velocity * dt;
+}
+
+}  // namespace diefill::dem
+
+// ---------------------------------------------------------------------------
+// 3D: the die is the outline extruded along z over [0, depth]. A wall is
+// either a face, one outline edge a-b extruded over [z_min, z_max] (a
+// rectangle; the five-region rule of its edge in xy decides side, vertical
+// edge or corner, so convex vertical edges give one contact and concave ones
+// two, as in 2D; beyond z_min/z_max the nearest point is on the rectangle's
+// horizontal edge), or a plane (the front and back walls), one-sided: a
+// centre behind it has no contact.
+
+namespace diefill::dem {
+
+template <>
+struct Wall<3> {
+  using Vec = Dimension<3>::Vec;
+  enum class Kind { face, plane };
+  Kind kind = Kind::face;
+  int index = 0;  // outline edge index (faces); edge count + 0 / + 1 (front / back planes)
+  // Face: the edge in the xy plane and its extent in z.
+  Eigen::Vector2d a = Eigen::Vector2d::Zero(), b = Eigen::Vector2d::Zero();
+  double z_min = 0.0, z_max = 0.0;
+  bool owns_a = true, owns_b = true;
+  int neighbour_a = -1, neighbour_b = -1;
+  // Plane: a point on it and its unit normal, toward the particles.
+  Vec point = Vec::Zero(), normal = Vec::UnitZ();
+  Vec velocity = Vec::Zero();
+
+  bool operator==(const Wall&) const = default;
+};
+
+// Faces of the outline's wall and vent edges over z in [0, depth], connected;
+// with front_and_back also the planes z = 0 and z = depth.
+std::vector<Wall<3>> walls_from_outline(const geometry::Outline& outline, double depth, bool front_and_back);
+// Connects the faces' vertical edges (as connect_walls does in 2D).
+void connect_walls(std::vector<Wall<3>>& walls);
+
+struct WallProximity3 {
+  bool found = false;
+  double distance = 0.0;
+  Dimension<3>::Vec normal = Dimension<3>::Vec::Zero();  // unit, from the wall toward the centre
+};
+
+inline WallProximity3 wall_proximity(const Wall<3>& wall, const std::vector<Wall<3>>& walls,
+                                     const Dimension<3>::Vec& centre) {
+  using Vec = Dimension<3>::Vec;
+  WallProximity3 result;
+  if (wall.kind == Wall<3>::Kind::plane) {
+    result.distance = (centre - wall.point).dot(wall.normal);
+    if (!(result.distance > 0.0)) return result;
+    result.found = true;
+    result.normal = wall.normal;
+    return result;
+  }
+  const WallProximity2 in_plane = segment_proximity(wall, walls, Eigen::Vector2d(centre.x(), centre.y()));
+  if (!in_plane.found) return result;
+  const double dz = centre.z() - std::clamp(centre.z(), wall.z_min, wall.z_max);
+  if (dz == 0.0) {  // beside the rectangle
+    result.found = true;
+    result.distance = in_plane.distance;
+    result.normal = Vec(in_plane.normal.x(), in_plane.normal.y(), 0.0);
+    return result;
+  }
+  const Vec d(in_plane.distance * in_plane.normal.x(), in_plane.distance * in_plane.normal.y(), dz);
+  result.distance = d.norm();
+  result.found = true;
+  result.normal = d / result.distance;
+  return result;
+}
+
+inline double wall_distance(const Wall<3>& wall, const Dimension<3>::Vec& centre) {
+  if (wall.kind == Wall<3>::Kind::plane) return std::abs((centre - wall.point).dot(wall.normal));
+  const double in_plane = distance_to_segment(Eigen::Vector2d(centre.x(), centre.y()), wall.a, wall.b);
+  const double dz = centre.z() - std::clamp(centre.z(), wall.z_min, wall.z_max);
+  return std::sqrt(in_plane * in_plane + dz * dz);
+}
+
+inline void move_wall(Wall<3>& wall, double dt) {
+  const Dimension<3>::Vec step = wall.velocity * dt;
+  wall.point += step;
+  wall.a += step.head<2>();
+  wall.b += step.head<2>();
+  wall.z_min += step.z();
+  wall.z_max += step.z();
 }
 
 }  // namespace diefill::dem

@@ -161,7 +161,17 @@ TEST(CaseWriter, WritesAnOrdinaryCaseThatRecordsItsStudy) {
     EXPECT_NE(control.find("application     " + m.solver + ";"), std::string::npos);
     const double end = m.name == "mixing" ? s.cfd.mixing_end_time : s.cfd.end_time;
     EXPECT_NE(control.find(fmt::format("endTime         {};", end)), std::string::npos) << control;
-    EXPECT_NE(read(info.dir / "system/setFieldsDict").find("box (0 0.16 -1e3) (0.12 0.37 1e3);"), std::string::npos);
+    // The powder starts in the top of the fill region (0 0.16)-(0.12 0.37); interfoam's holds the
+    // 200 particles' solid area, pi (16 + 20 + 25) / 3 mm^2 each, at the bulk packing 0.83.
+    const std::string fields = read(info.dir / "system/setFieldsDict");
+    std::smatch box;
+    ASSERT_TRUE(std::regex_search(fields, box, std::regex(R"(box \(0 ([0-9.e-]+) -1e3\) \(0.12 0.37 1e3\);)"))) << fields;
+    if (m.name == "interfoam") {
+      const double solid = 200 * M_PI * (16e-6 + 20e-6 + 25e-6) / 3.0;
+      EXPECT_NEAR((0.37 - std::stod(box[1])) * 0.12 * 0.83, solid, 1e-9);
+    } else if (m.name == "mixing") {
+      EXPECT_EQ(std::stod(box[1]), 0.16);  // the heavy gas fills the whole region
+    }
     EXPECT_NE(read(info.dir / "Allrun").find("runParallel"), std::string::npos);
     EXPECT_EQ(read_case_info(info.dir).powder_field, m.powder_field);
   }

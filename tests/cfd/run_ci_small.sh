@@ -15,6 +15,12 @@ fi
 rm -rf "$runs"
 study="$source_dir/studies/ci-small.toml"
 start=$(date +%s)
-"$diefill" cfd "$study" --model interfoam --model kinetic --model mixing --out "$runs/serial" || exit 1
-"$diefill" cfd "$study" --model interfoam --np 2 --out "$runs/np2" || exit 1
+# interfoam starts from the whole fill region here (not the default top part that
+# holds the particles' mass): that column slumps calmly, so serial and 2-process
+# runs can be compared to solver tolerance at the end time; the default start
+# falls farther and splashes, and a splashing free surface is chaotic.
+calm=(--set 'cfd.fill_region={ min = [0.0, 0.16], max = [0.12, 0.37] }')
+"$diefill" cfd "$study" --model interfoam "${calm[@]}" --out "$runs/serial" || exit 1
+"$diefill" cfd "$study" --model kinetic --model mixing --out "$runs/serial" || exit 1
+"$diefill" cfd "$study" --model interfoam "${calm[@]}" --np 2 --out "$runs/np2" || exit 1
 echo "ci-small cases ran in $(( $(date +%s) - start )) s"

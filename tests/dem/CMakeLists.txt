@@ -11,6 +11,8 @@ add_executable(dem_tests
   generation_test.cpp
   packing_test.cpp
   run_test.cpp
+  threads_test.cpp
+  physics_3d_test.cpp
 )
 target_link_libraries(dem_tests PRIVATE diefill::dem fmt::fmt GTest::gtest_main diefill_warnings)
 target_compile_definitions(dem_tests PRIVATE
