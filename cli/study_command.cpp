@@ -73,7 +73,11 @@ Command add_study_command(CLI::App& app) {
             const std::string resolved = to_toml(study);
             fs::create_directories(out / "plots");
             io::write_file_atomically(out / "study.toml", resolved);
-            const Stages stages(out / ".stages", std::to_string(std::hash<std::string>{}(resolved)));
+            // A stage's inputs: the resolved study and the program that runs it (a rebuilt
+            // diefill reruns every stage).
+            std::error_code ec;
+            const auto built = fs::last_write_time("/proc/self/exe", ec).time_since_epoch().count();
+            const Stages stages(out / ".stages", std::to_string(std::hash<std::string>{}(resolved)) + "-" + std::to_string(built));
             const fs::path scripts = fs::path(DIEFILL_SOURCE_DIR) / "scripts";
             const fs::path report = fs::path(DIEFILL_SOURCE_DIR) / "report";
 

@@ -147,9 +147,9 @@ Metrics compute_metrics(const Study& s, const GridFields& f, const DemFrame& dem
     m.profile_width = box.width();
     const geometry::Box whole = s.die.outline.bounding_box();
     const geometry::Box strip{{box.min.x(), box.min.y()}, {box.max.x(), whole.max.y()}};
-    std::vector<double> row_y, dem_vertical, dem_mean, cfd_p, dem_phi, cfd_alpha;
+    std::vector<double> row_y, dem_vertical, dem_mean, cfd_p, dem_phi, cfd_alpha, cfd_rho;
     for (int j = 0; j < grid.ny; ++j) {
-      Accumulator dv, dm, cp, phi, al;
+      Accumulator dv, dm, cp, phi, al, rho;
       for (int i = 0; i < grid.nx; ++i) {
         const double a = cell_area_in(f, i, j, strip);
         if (a <= 0.0) continue;
@@ -159,6 +159,7 @@ Metrics compute_metrics(const Study& s, const GridFields& f, const DemFrame& dem
         phi.add(f.dem_solid_fraction[c], a);
         if (std::isfinite(f.cfd_pressure[c])) cp.add(f.cfd_pressure[c], a);
         if (std::isfinite(f.cfd_alpha[c])) al.add(f.cfd_alpha[c], a);
+        if (std::isfinite(f.cfd_density[c])) rho.add(f.cfd_density[c], a);
       }
       if (dv.weight <= 0.0) continue;
       row_y.push_back(grid.origin.y() + (j + 0.5) * grid.spacing);
@@ -167,6 +168,7 @@ Metrics compute_metrics(const Study& s, const GridFields& f, const DemFrame& dem
       cfd_p.push_back(cp.mean());
       dem_phi.push_back(phi.mean());
       cfd_alpha.push_back(al.mean());
+      cfd_rho.push_back(rho.mean());
     }
     // Each method's powder surface: the top of the highest row holding powder.
     double dem_surface = -INFINITY, cfd_surface = -INFINITY;
@@ -186,8 +188,22 @@ Metrics compute_metrics(const Study& s, const GridFields& f, const DemFrame& dem
     }
     m.janssen_dem = fit_janssen(dem_depth, dem_vertical, m.bulk_density, m.profile_width);
     m.janssen_cfd = fit_janssen(cfd_depth, cfd_p, phases.powder_density, m.profile_width);
+    // Each method's weight above a row: its own density integrated down from the top.
+    std::vector<double> dem_weight(row_y.size(), 0.0), cfd_weight(row_y.size(), 0.0);
+    for (size_t k = row_y.size(); k-- > 0;) {
+      const double above_dem = k + 1 < row_y.size() ? dem_weight[k + 1] + 0.5 * dem_phi[k + 1] * s.powder.density * g * grid.spacing : 0.0;
+      const double above_cfd = k + 1 < row_y.size() ? cfd_weight[k + 1] + 0.5 * cfd_rho[k + 1] * g * grid.spacing : 0.0;
+      dem_weight[k] = above_dem + 0.5 * dem_phi[k] * s.powder.density * g * grid.spacing;
+      cfd_weight[k] = above_cfd + 0.5 * cfd_rho[k] * g * grid.spacing;
+    }
+    if (!row_y.empty()) {
+      m.dem_weight_ratio = dem_weight.front() > 0 ? dem_vertical.front() / dem_weight.front() : 0.0;
+      m.cfd_weight_ratio = cfd_weight.front() > 0 ? cfd_p.front() / cfd_weight.front() : 0.0;
+    }
     for (size_t k = 0; k < row_y.size(); ++k) {
       ProfileRow row;
+      row.dem_weight_above = dem_weight[k];
+      row.cfd_weight_above = cfd_weight[k];
       row.y = row_y[k];
       row.dem_depth = dem_depth[k];
       row.cfd_depth = cfd_depth[k];
@@ -222,9 +238,16 @@ Metrics compute_metrics(const Study& s, const GridFields& f, const DemFrame& dem
       m.dem_fluctuations.push_back({length, cells, phi.mean(), phi.mean() > 0 ? phi.std() / phi.mean() : 0.0});
     }
     Accumulator alpha;
-    for (size_t c = 0; c < f.inside.size(); ++c) {
-      if (f.inside[c] >= 1.0 && std::isfinite(f.cfd_alpha[c]) && cfd_present(f.cfd_alpha[c], phases)) {
-        alpha.add(f.cfd_alpha[c], 1.0);
+    auto packed = [&](int i, int j) {
+      if (i < 0 || j < 0 || i >= grid.nx || j >= grid.ny) return false;
+      const size_t c = static_cast<size_t>(grid.index(i, j));
+      return f.inside[c] >= 1.0 && std::isfinite(f.cfd_alpha[c]) && f.cfd_alpha[c] >= 0.9 * phases.packed_fraction;
+    };
+    for (int j = 0; j < grid.ny; ++j) {
+      for (int i = 0; i < grid.nx; ++i) {
+        if (packed(i, j) && packed(i - 1, j) && packed(i + 1, j) && packed(i, j - 1) && packed(i, j + 1)) {
+          alpha.add(f.cfd_alpha[static_cast<size_t>(grid.index(i, j))], 1.0);
+        }
       }
     }
     m.cfd_alpha_cv = alpha.mean() > 0 ? alpha.std() / alpha.mean() : 0.0;

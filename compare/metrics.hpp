@@ -37,6 +37,7 @@ struct ProfileRow {
   double dem_depth = 0.0, cfd_depth = 0.0;  // below each method's powder surface, m (< 0 above it)
   double dem_vertical_stress = 0.0, dem_mean_stress = 0.0, cfd_pressure = 0.0;  // Pa, row means
   double hydrostatic = 0.0;                 // rho_bulk g (DEM depth), Pa
+  double dem_weight_above = 0.0, cfd_weight_above = 0.0;  // each method's powder weight above the row per area, Pa
   double janssen_dem = 0.0, janssen_cfd = 0.0;
 };
 
@@ -55,9 +56,16 @@ struct Metrics {
   double profile_width = 0.0;
   double bulk_density = 0.0;  // kg/m^3, DEM mean over the packed part of the profile column
   JanssenFit janssen_dem, janssen_cfd;
+  // Stress at the bottom of the profile over the weight above it per area
+  // (each method's own density): 1 when the stress carries all the weight
+  // (hydrostatic), below 1 when the walls carry part of it (Janssen, arches).
+  double dem_weight_ratio = 0.0, cfd_weight_ratio = 0.0;
   std::vector<ProfileRow> profile;
   std::vector<FluctuationRow> dem_fluctuations;
-  double cfd_alpha_cv = 0.0;  // the same measure for the CFD powder fraction at the grid spacing
+  // The same measure for the CFD powder fraction at the grid spacing, over the
+  // packed interior (cells wholly inside, they and their four neighbours over
+  // 90 % of the packed fraction: away from the free surface).
+  double cfd_alpha_cv = 0.0;
 };
 
 Metrics compute_metrics(const Study& study, const GridFields& fields, const DemFrame& dem, const CfdPhases& phases);

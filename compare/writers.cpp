@@ -85,7 +85,8 @@ nlohmann::json metrics_json(const Metrics& m, const Provenance& p, const GridFie
           {"density_rms_difference", number(m.density_rms_difference)},
           {"empty_share", {{"dem", number(m.dem_empty_share)}, {"cfd", number(m.cfd_empty_share)}}},
           {"profile", {{"region", m.profile_region}, {"width", m.profile_width}, {"bulk_density", number(m.bulk_density)},
-                       {"janssen_dem", janssen(m.janssen_dem)}, {"janssen_cfd", janssen(m.janssen_cfd)}}},
+                       {"janssen_dem", janssen(m.janssen_dem)}, {"janssen_cfd", janssen(m.janssen_cfd)},
+                       {"dem_weight_ratio", number(m.dem_weight_ratio)}, {"cfd_weight_ratio", number(m.cfd_weight_ratio)}}},
           {"dem_fluctuations", fluctuations},
           {"cfd_alpha_cv", number(m.cfd_alpha_cv)}};
 }
@@ -98,10 +99,12 @@ void write_compare_outputs(const std::filesystem::path& dir, const GridFields& f
   const nlohmann::json json = metrics_json(m, p, f);
   io::write_file_atomically(dir / "metrics.json", json.dump(2) + "\n");
 
-  std::string csv = "y,dem_depth,cfd_depth,dem_vertical_stress,dem_mean_stress,cfd_pressure,hydrostatic,janssen_dem,janssen_cfd\n";
+  std::string csv = "y,dem_depth,cfd_depth,dem_vertical_stress,dem_mean_stress,cfd_pressure,hydrostatic,janssen_dem,"
+                    "janssen_cfd,dem_weight_above,cfd_weight_above\n";
   for (const auto& r : m.profile) {
-    csv += fmt::format("{},{},{},{},{},{},{},{},{}\n", r.y, r.dem_depth, r.cfd_depth, r.dem_vertical_stress,
-                       r.dem_mean_stress, r.cfd_pressure, r.hydrostatic, r.janssen_dem, r.janssen_cfd);
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", r.y, r.dem_depth, r.cfd_depth, r.dem_vertical_stress,
+                       r.dem_mean_stress, r.cfd_pressure, r.hydrostatic, r.janssen_dem, r.janssen_cfd,
+                       r.dem_weight_above, r.cfd_weight_above);
   }
   io::write_file_atomically(dir / "profiles.csv", csv);
 

@@ -82,16 +82,28 @@ def conclusions(metrics_by_model, dem_summary):
             f"<li><b>Density fluctuations ({html.escape(model)}).</b> The DEM solid fraction varies from cell to "
             f"cell with a coefficient of variation of {fmt(cv_small)} at {fmt(fluct[0]['length'] if fluct else None)} m "
             f"cells, falling to {fmt(cv_large)} at {fmt(fluct[-1]['length'] if fluct else None)} m; the CFD powder "
-            f"fraction varies by {fmt(cfd_cv)} over its packed cells. The reference study's conclusion that a "
+            f"fraction varies by {fmt(cfd_cv)} over its packed interior. The reference study's conclusion that a "
             f"continuum gives no density fluctuations <b>{'holds' if holds else 'does not hold here'}</b>.</li>")
-        jd, jc = m["profile"]["janssen_dem"], m["profile"]["janssen_cfd"]
-        arching = jd["k_mu"] is not None and jc["k_mu"] is not None and jd["k_mu"] > jc["k_mu"]
+        prof = m["profile"]
+        jd, jc = prof["janssen_dem"], prof["janssen_cfd"]
+        rd, rc = prof.get("dem_weight_ratio"), prof.get("cfd_weight_ratio")
+        if rd is None or rc is None:
+            verdict = "The weight ratios are missing from these metrics."
+        elif rd < 0.9 and rc > rd + 0.1:
+            verdict = ("The particles hand part of their weight to the walls (arching, Janssen), which the continuum "
+                       "pressure does not show: the reference study's conclusion holds.")
+        elif rc < 0.5:
+            verdict = ("The continuum's pressure carries little of its powder's weight: in this model the weight is "
+                       "carried by a granular stress, not by the pressure the case writes.")
+        else:
+            verdict = ("Over this depth both carry their weight alike (no measurable arching at the bottom of the "
+                       "profile).")
         out.append(
-            f"<li><b>Pressure ({html.escape(model)}).</b> Fitted Janssen coefficients K&middot;mu_w: DEM {fmt(jd['k_mu'])} "
-            f"(stress saturating below {fmt(jd['saturation_depth'])} m), CFD {fmt(jc['k_mu'])}. "
-            f"{'The particles carry part of their weight on the walls (arching), which the continuum pressure does not show.' if arching else 'The two pressure pictures carry the weight alike here.'}"
-            f" Density correlation between the methods {fmt(m['density_correlation'])}, RMS difference "
-            f"{fmt(m['density_rms_difference'])} kg/m^3.</li>")
+            f"<li><b>Pressure ({html.escape(model)}).</b> At the bottom of the '{html.escape(prof['region'])}' profile "
+            f"the DEM vertical stress is {fmt(rd)} of the particles' weight above it and the CFD pressure {fmt(rc)} of "
+            f"the continuum's. Janssen fits, K&middot;mu_w: DEM {fmt(jd['k_mu'])} (saturation depth "
+            f"{fmt(jd['saturation_depth'])} m), CFD {fmt(jc['k_mu'])}. {verdict} Density correlation between the "
+            f"methods {fmt(m['density_correlation'])}, RMS difference {fmt(m['density_rms_difference'])} kg/m^3.</li>")
         e = m["empty_share"]
         out.append(
             f"<li><b>Cavities ({html.escape(model)}).</b> Share of the die left empty: DEM {fmt(e['dem'])}, CFD "

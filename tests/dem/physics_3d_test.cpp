@@ -19,7 +19,8 @@ namespace {
 
 using Vec3 = Dimension<3>::Vec;
 
-constexpr double r = 0.005, g = 9.81, dt = 1e-5, k = 1e8, rho = 7800.0;
+// A 5 mm steel sphere on k = 1e8 N/m: critical step sqrt(2/5 m / k_s) = 4e-6 s.
+constexpr double r = 0.005, g = 9.81, dt = 1e-6, k = 1e8, rho = 7800.0;
 
 SimulationSettings<3> plain_settings_3d(double mu) {
   SimulationSettings<3> s;
@@ -67,8 +68,11 @@ TEST(Physics3d, FreeFallFollowsTheCentredDifferenceExactly) {
   EXPECT_EQ(sim.particles().position[0].z(), 0.0);
 }
 
+// 1e-7 s: about 200 steps per contact (t_c = pi sqrt(m / k) = 2e-5 s); the
+// step discretisation is then O(dt / t_c) ~ 0.5 %.
 double rebound_ratio_on_plane(double e) {
   auto s = plain_settings_3d(0.0);
+  s.time_step.fixed = 1e-7;
   s.particle_law.dashpot.damping_ratio = damping_ratio_from_restitution(e);
   s.wall_law = s.particle_law;
   const double v0 = 0.5;
@@ -78,11 +82,12 @@ double rebound_ratio_on_plane(double e) {
 }
 
 TEST(Physics3d, ImpactOnAPlaneReboundsAtTheRestitution) {
-  for (const double e : {0.3, 0.5, 0.9}) EXPECT_NEAR(rebound_ratio_on_plane(e), e, 2e-3) << e;
+  for (const double e : {0.3, 0.5, 0.9}) EXPECT_NEAR(rebound_ratio_on_plane(e), e, 0.01 * e) << e;
 }
 
 TEST(Physics3d, HeadOnImpactOfTwoSpheresReboundsAtTheRestitution) {
   auto s = plain_settings_3d(0.0);
+  s.time_step.fixed = 1e-7;
   s.particle_law.dashpot.damping_ratio = damping_ratio_from_restitution(0.5);
   Particles<3> p;
   const Vec3 axis = Vec3(1.0, 2.0, 2.0).normalized();  // off the coordinate axes
@@ -93,7 +98,7 @@ TEST(Physics3d, HeadOnImpactOfTwoSpheresReboundsAtTheRestitution) {
     sim.step();
   }
   const double separation_speed = (sim.particles().velocity[1] - sim.particles().velocity[0]).dot(axis);
-  EXPECT_NEAR(separation_speed / 0.5, 0.5, 2e-3);
+  EXPECT_NEAR(separation_speed / 0.5, 0.5, 0.005);
   // Momentum is conserved to round-off, and there is no spin in a central impact.
   EXPECT_LT((sim.particles().velocity[0] + sim.particles().velocity[1]).norm(), 1e-12);
   EXPECT_LT(sim.particles().spin[0].norm(), 1e-9);
@@ -126,7 +131,7 @@ TEST(Physics3d, SlidingSphereEndsRollingAtFiveSevenths) {
 
 double incline_acceleration(double theta, double mu, double* slip_speed) {
   Simulation<3> sim = sphere_on_floor(g * Vec3(std::sin(theta), -std::cos(theta), 0.0), mu, Vec3::Zero());
-  sim.run(10000);  // 0.1 s
+  sim.run(100000);  // 0.1 s
   const auto& p = sim.particles();
   *slip_speed = (p.velocity[0] + p.spin[0].cross(Vec3(0.0, -r, 0.0))).x();
   return p.velocity[0].x() / sim.time();
@@ -225,7 +230,7 @@ TEST(Generation3d, FillsLayersWithoutOverlapInsideTheDie) {
 TEST(Settling3d, ABedInAnExtrudedBoxStaysInsideAndIsThreadIndependent) {
   const auto outline = test::box_outline(0.1, 0.3);
   GenerationSpec spec;
-  spec.region = {{0.0, 0.05}, {0.1, 0.3}};
+  spec.region = {{0.0, 0.0}, {0.1, 0.3}};
   spec.count = 400;
   spec.radius_min = 0.004;
   spec.radius_max = 0.005;
@@ -235,12 +240,14 @@ TEST(Settling3d, ABedInAnExtrudedBoxStaysInsideAndIsThreadIndependent) {
   s.gravity = Vec3(0.0, -g, 0.0);
   s.particle_law.dashpot.damping_ratio = damping_ratio_from_restitution(0.5);
   s.wall_law = s.particle_law;
-  s.time_step = {2e-5, 1L << 40, 0.8};
+  s.particle_law.normal.kn = s.particle_law.shear.ks = 1e6;
+  s.wall_law = s.particle_law;
+  s.time_step = {0.0, 0, 0.8};  // adaptive from the start
   auto settle = [&](int threads) {
     Simulation<3> sim(walls_from_outline(outline, depth, true), generate_particles(outline, spec, depth), s,
                       outline);
     sim.set_threads(threads);
-    sim.run(8000);
+    sim.run(12000);  // the lattice is filled from the top: a 0.15 m fall, then the bed forms
     return sim.snapshot();
   };
   const SimulationState<3> one = settle(1), two = settle(2);
