@@ -5,12 +5,26 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 
 namespace diefill::io {
 
 void write_file_atomically(const std::filesystem::path& path, std::string_view content) {
+  // A device or pipe (/dev/stdout, /dev/null) is written in place: renaming a
+  // file over it would replace the device node itself.
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (!ec && std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) {
+    if (std::filesystem::is_directory(status)) throw std::runtime_error("cannot write " + path.string() + ": it is a folder.");
+    const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC);
+    if (fd < 0) throw std::runtime_error("cannot write " + path.string() + ": " + std::strerror(errno) + ".");
+    const ssize_t n = ::write(fd, content.data(), content.size());
+    ::close(fd);
+    if (n < 0 || static_cast<size_t>(n) != content.size()) throw std::runtime_error("cannot write " + path.string() + ".");
+    return;
+  }
   const std::filesystem::path temporary = path.string() + ".tmp." + std::to_string(::getpid());
   auto fail = [&](const std::string& what) {
     const std::string reason = std::strerror(errno);

@@ -26,6 +26,11 @@ TEST(AtomicWrite, ReplacesTheWholeFile) {
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);  // no temporary left
 }
 
+TEST(AtomicWrite, DevicesAreWrittenInPlaceNotReplaced) {
+  write_file_atomically("/dev/null", "discarded");
+  EXPECT_TRUE(std::filesystem::is_character_file("/dev/null"));  // still the device, not a regular file
+}
+
 TEST(AtomicWrite, MissingFolderNamesThePath) {
   try {
     write_file_atomically("/nonexistent-folder/x.txt", "x");
