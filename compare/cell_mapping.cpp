@@ -17,7 +17,8 @@ CellMapping::CellMapping(const std::vector<geometry::Box>& cells, const geometry
     for (int j = j0; j <= j1; ++j) {
       for (int i = i0; i <= i1; ++i) {
         const double a = geometry::overlap_area(b, g.cell(i, j));
-        if (a <= 0.0) continue;
+        // Slivers from coordinates read back in single precision are not overlaps.
+        if (a <= 1e-6 * g.cell_area()) continue;
         weights_.push_back({g.index(i, j), static_cast<int>(c), a});
         covered_[static_cast<size_t>(g.index(i, j))] += a;
       }

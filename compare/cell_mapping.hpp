@@ -6,7 +6,9 @@
 // area is the same on both sides, over the area the mesh covers). A field
 // constant over the mesh maps exactly; on a grid that coincides with the mesh
 // every cell value maps exactly. It is computed once from the geometry and
-// applied to every field (preCICE's habit).
+// applied to every field (preCICE's habit). Overlaps under a millionth of a
+// grid cell are dropped: VTK hands mesh points back in single precision, and a
+// cell edge 1e-9 m off a grid line must not make a sliver of overlap.
 
 #include <vector>
 

@@ -11,6 +11,7 @@
 #include <vtkPOpenFOAMReader.h>
 #include <vtkUnstructuredGrid.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
@@ -32,14 +33,17 @@ vtkUnstructuredGrid* internal_mesh(vtkDataObject* data) {
   return nullptr;
 }
 
-bool has_time_folders(const fs::path& dir) {
+// The latest time folder of a case or processor folder (-1: none).
+double latest_time(const fs::path& dir) {
+  double latest = -1.0;
+  if (!fs::is_directory(dir)) return latest;
   for (const auto& entry : fs::directory_iterator(dir)) {
     const std::string name = entry.path().filename().string();
     char* end = nullptr;
-    std::strtod(name.c_str(), &end);
-    if (entry.is_directory() && !name.empty() && *end == '\0') return true;
+    const double t = std::strtod(name.c_str(), &end);
+    if (entry.is_directory() && !name.empty() && *end == '\0') latest = std::max(latest, t);
   }
-  return false;
+  return latest;
 }
 
 }  // namespace
@@ -55,8 +59,9 @@ CfdResult read_openfoam_case(const fs::path& case_dir, double time) {
     throw std::runtime_error(fmt::format("{}: the case has no mesh (constant/polyMesh/points); its run did not get "
                                          "past blockMesh.", case_dir.string()));
   }
-  // A decomposed case that was reconstructed is read as the whole; otherwise the processor folders.
-  const bool read_decomposed = decomposed && !has_time_folders(case_dir);
+  // A decomposed case that was reconstructed is read as the whole; one whose
+  // processor folders hold later times than the case itself, from them.
+  const bool read_decomposed = decomposed && latest_time(case_dir / "processor0") > latest_time(case_dir);
   const fs::path foam_file = case_dir / "case.foam";
   if (!fs::exists(foam_file)) std::ofstream(foam_file).flush();  // the reader needs a file to open
 
@@ -73,6 +78,7 @@ CfdResult read_openfoam_case(const fs::path& case_dir, double time) {
   }
   reader->SetFileName(foam_file.c_str());
   reader->SkipZeroTimeOff();
+  reader->Use64BitFloatsOn();  // double points and fields: float bounds would shift cells on the grid
   reader->CreateCellToPointOff();
   reader->UpdateInformation();
   reader->EnableAllCellArrays();

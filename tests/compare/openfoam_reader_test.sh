@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Fixture of openfoam_reader_test: a short interfoam case of the CI study, and a
+# copy decomposed into two processor folders (not reconstructed).
+set -u
+diefill=$1 test_binary=$2
+bashrc=${DIEFILL_OPENFOAM_BASHRC:-/usr/share/openfoam/etc/bashrc}
+[ -f "$bashrc" ] || { echo "SKIPPED: OpenFOAM is not installed ($bashrc is missing)."; exit 77; }
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+study=$3
+"$diefill" cfd "$study" --model interfoam --quiet --set cfd.end_time=0.05 --set cfd.write_interval=0.05 \
+  --out "$work/serial" >/dev/null || exit 1
+"$diefill" cfd "$study" --model interfoam --quiet --generate-only --np 2 --out "$work/parts" >/dev/null || exit 1
+(
+  cd "$work/parts/interfoam" || exit 1
+  set +u
+  . "$bashrc" >/dev/null 2>&1
+  blockMesh >log.blockMesh 2>&1 && cp -r 0.orig 0 && setFields >log.setFields 2>&1 &&
+    decomposePar -force >log.decomposePar 2>&1 && rm -rf 0 ||
+    { tail -20 log.*; exit 1; }
+) || { echo "FAIL: could not decompose the case"; exit 1; }
+"$test_binary" "$work/serial/interfoam" "$work/parts/interfoam"
