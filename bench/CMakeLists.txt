@@ -4,3 +4,7 @@ add_executable(bench_peer_case peer_case.cpp)
 target_link_libraries(bench_peer_case PRIVATE diefill::dem fmt::fmt diefill_warnings)
 # As the solver library: sqrt without the errno branch.
 target_compile_options(bench_peer_case PRIVATE -fno-math-errno)
+
+# Speed of the comparison's sampling: 100 000 CFD cells and 1 million particles onto 500 x 500.
+add_executable(bench_compare_sampling compare_sampling.cpp)
+target_link_libraries(bench_compare_sampling PRIVATE diefill::compare diefill::dem fmt::fmt diefill_warnings)

@@ -150,6 +150,8 @@ Command add_study_command(CLI::App& app) {
                                          " >/dev/null");
                 }
               }
+              failures += run_script(py + quoted(scripts / "plot_animation.py") + " " + quoted(out) + " -o " +
+                                     quoted(out / "plots") + " >/dev/null");
               if (failures) throw std::runtime_error(fmt::format("{} plot script(s) failed; see their messages above.", failures));
             });
             record["total_seconds"] = std::chrono::duration<double>(Clock::now() - start).count();

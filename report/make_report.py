@@ -39,7 +39,7 @@ def table(rows, header=None):
 
 
 def figure(report_dir, source, caption):
-    """Copies a PNG into the report's figures/ and returns its <figure>."""
+    """Copies a PNG (or GIF) into the report's figures/ and returns its <figure>."""
     if not source.exists():
         return ""
     target = report_dir / "figures" / source.name
@@ -180,12 +180,14 @@ def main():
                      figure(report_dir, plots / f"pressure_depth_{model}.png", "Pressure against depth"),
                      figure(report_dir, plots / f"fill_history_{model}.png", "Fill history"),
                      figure(report_dir, plots / f"cfd_snapshots_{model}.png", f"CFD {model} snapshots"),
-                     figure(report_dir, plots / f"cfd_pressure_{model}.png", f"CFD {model} final pressure")]
+                     figure(report_dir, plots / f"cfd_pressure_{model}.png", f"CFD {model} final pressure"),
+                     figure(report_dir, plots / f"cfd_fill_{model}.gif", f"CFD {model}: the fill, animated")]
 
     sections.append("<h2>DEM</h2>")
     for png in sorted(plots.glob("dem_snapshot_*.png")):
         sections.append(figure(report_dir, png, f"DEM snapshot {png.stem.split('_')[-1]}"))
-    sections += [figure(report_dir, plots / "dem_porosity.png", "Porosity in measurement circles"),
+    sections += [figure(report_dir, plots / "dem_fill.gif", "DEM: the fill, animated"),
+                 figure(report_dir, plots / "dem_porosity.png", "Porosity in measurement circles"),
                  figure(report_dir, plots / "dem_particle_history.png", "Particle histories")]
 
     page = TEMPLATE.read_text().replace("@TITLE@", html.escape(study["study"]["name"])).replace(

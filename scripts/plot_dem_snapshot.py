@@ -8,30 +8,13 @@ chains as lines whose width is proportional to the normal force (figure 22).
 """
 import argparse
 import sys
-import tomllib
 
 import h5py
-import matplotlib
+import numpy as np
+from matplotlib.collections import LineCollection, PatchCollection
+from matplotlib.patches import Circle
 
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-from matplotlib.collections import LineCollection, PatchCollection  # noqa: E402
-from matplotlib.patches import Circle  # noqa: E402
-
-
-def die_edges(study_text):
-    """The outline's edges and their kinds, from the study text stored in the frame."""
-    text = "\n".join(line for line in study_text.splitlines() if not line.startswith("# --set"))
-    die = tomllib.loads(text)["die"]
-    corners = [tuple(c) for c in die["outline"]][:-1]
-    open_edges, vents = set(die.get("open_edges", [])), set(die.get("vent_edges", []))
-    edges = []
-    for i, a in enumerate(corners):
-        b = corners[(i + 1) % len(corners)]
-        kind = "atmosphere" if i in open_edges else "vent" if i in vents else "wall"
-        edges.append((a, b, kind))
-    return edges
+from plotlib import EDGE_STYLE, die_edges, plt, text_attr
 
 
 def local_solid_fraction(position, radius, window):
@@ -79,10 +62,7 @@ def main():
         branch = f["contacts/branch"][:]
         normal_force = f["contacts/normal_force"][:]
         time, cycle = float(f.attrs["time"]), int(f.attrs["cycle"])
-        study_name = f.attrs["study_name"]
-        study_text = f.attrs["study_text"]
-        study_name = study_name.decode() if isinstance(study_name, bytes) else study_name
-        study_text = study_text.decode() if isinstance(study_text, bytes) else study_text
+        study_name, study_text = text_attr(f, "study_name"), text_attr(f, "study_text")
 
     edges = die_edges(study_text)
     xs = [p[0] for a, b, _ in edges for p in (a, b)]
@@ -107,10 +87,8 @@ def main():
         keep = widths > 0.05
         ax.add_collection(LineCollection(segments[keep], linewidths=widths[keep], colors="crimson", alpha=0.9))
 
-    style = {"wall": dict(color="black", lw=2.5), "atmosphere": dict(color="tab:blue", lw=2, ls="--"),
-             "vent": dict(color="tab:green", lw=3, ls=":")}
     for a, b, kind in edges:
-        ax.plot([a[0], b[0]], [a[1], b[1]], **style[kind])
+        ax.plot([a[0], b[0]], [a[1], b[1]], **EDGE_STYLE[kind])
 
     ax.set_aspect("equal")
     margin = 0.03 * max(width, height)

@@ -42,6 +42,10 @@ cell_size = 0.02
 spacing = 0.02
 )";
 
+const struct RemoveAtExit {  // the tests' folder goes when the test program ends
+  ~RemoveAtExit() { fs::remove_all(fs::temp_directory_path() / ("diefill_compare_" + std::to_string(::getpid()))); }
+} remove_at_exit;
+
 // Writes a frame of equal touching disks of radius R on a triangular lattice filling the box.
 fs::path write_hexagonal_frame(double R, double* total_area) {
   const fs::path dir = fs::temp_directory_path() / ("diefill_compare_" + std::to_string(::getpid())) / "dem";

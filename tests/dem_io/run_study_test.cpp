@@ -34,6 +34,11 @@ std::string fmt_frame(const std::string& stem, int index) {
   return name;
 }
 
+// The tests' folder under /tmp goes when the test program ends.
+const struct RemoveAtExit {
+  ~RemoveAtExit() { fs::remove_all(fs::temp_directory_path() / ("diefill_run_" + std::to_string(::getpid()))); }
+} remove_at_exit;
+
 fs::path fresh_dir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("diefill_run_" + std::to_string(::getpid())) / name;
   fs::remove_all(dir);

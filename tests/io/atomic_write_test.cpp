@@ -24,6 +24,7 @@ TEST(AtomicWrite, ReplacesTheWholeFile) {
   s << in.rdbuf();
   EXPECT_EQ(s.str(), "second");
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);  // no temporary left
+  std::filesystem::remove_all(dir);
 }
 
 TEST(AtomicWrite, DevicesAreWrittenInPlaceNotReplaced) {

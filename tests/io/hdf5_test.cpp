@@ -12,6 +12,12 @@
 namespace diefill::io {
 namespace {
 
+const struct RemoveAtExit {  // the tests' folder goes when the test program ends
+  ~RemoveAtExit() {
+    std::filesystem::remove_all(std::filesystem::temp_directory_path() / ("diefill_io_test_" + std::to_string(::getpid())));
+  }
+} remove_at_exit;
+
 std::filesystem::path temp_dir() {
   auto dir = std::filesystem::temp_directory_path() / ("diefill_io_test_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
