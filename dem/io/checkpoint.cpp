@@ -47,6 +47,7 @@ void write_checkpoint(const std::filesystem::path& dem_dir, const Checkpoint& c)
     f.set_attribute("/", "dt", s.dt);
     f.set_attribute("/", "end_reason", int64_t{static_cast<int64_t>(s.end_reason)});
     f.set_attribute("/", "next_frame", int64_t{c.next_frame});
+    f.set_attribute("/", "last_frame_cycle", int64_t{c.last_frame_cycle});
     f.set_attribute("/", "next_checkpoint_time", c.next_checkpoint_time);
     f.set_attribute("/", "wall_seconds", c.wall_seconds);
     f.write("frame_times", c.frame_times);
@@ -115,6 +116,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& dem_dir) {
   s.dt = f.double_attribute("/", "dt");
   s.end_reason = static_cast<EndReason>(f.integer_attribute("/", "end_reason"));
   c.next_frame = static_cast<int>(f.integer_attribute("/", "next_frame"));
+  c.last_frame_cycle = static_cast<long>(f.integer_attribute("/", "last_frame_cycle"));
   c.next_checkpoint_time = f.double_attribute("/", "next_checkpoint_time");
   c.wall_seconds = f.double_attribute("/", "wall_seconds");
   c.frame_times = f.read_doubles("frame_times");

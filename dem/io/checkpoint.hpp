@@ -15,6 +15,7 @@ namespace diefill::dem {
 struct Checkpoint {
   SimulationState<2> state;
   int next_frame = 0;                // index of the next frame to write
+  long last_frame_cycle = -1;        // cycle of the last frame written (-1: none)
   std::vector<double> frame_times;   // times of the frames written so far
   double next_checkpoint_time = 0.0;
   std::string study_text;            // the study it belongs to (resume refuses another)

@@ -126,7 +126,6 @@ RunSummary run_study(const Study& study, const RunOptions& options) {
     book.wall_seconds = wall_before + seconds_since(start);
     write_checkpoint(dir, book);
   };
-  long last_frame_cycle = -1;
   auto write_frame = [&] {
     FrameInfo info{book.next_frame, sim.time(), sim.cycle(), sim.dt(), sim.kinetic_energy(),
                    to_string(sim.end_reason())};
@@ -137,7 +136,7 @@ RunSummary run_study(const Study& study, const RunOptions& options) {
     if (sim.end_reason() != EndReason::running) write_measurement_csvs(dir, info, measured);
     if (study.dem.output.vtk) write_frame_vtk(dir, info, sim.particles(), contacts, book.frame_times);
     ++book.next_frame;
-    last_frame_cycle = sim.cycle();
+    book.last_frame_cycle = sim.cycle();
   };
 
   stop_signal = 0;
@@ -179,7 +178,8 @@ RunSummary run_study(const Study& study, const RunOptions& options) {
   progress.finish();
 
   if (!summary.interrupted) {
-    if (last_frame_cycle != sim.cycle()) write_frame();  // the final state is always a frame
+    // The final state is always a frame, once: resuming a finished run adds none.
+    if (book.last_frame_cycle != sim.cycle()) write_frame();
     save_checkpoint();
   }
   summary.particles = sim.particles().size();

@@ -143,6 +143,17 @@ TEST(RunStudy, InterruptedRunResumesBitForBit) {
   }
 }
 
+TEST(RunStudy, ResumingAFinishedRunAddsNothing) {
+  // A kill that lands after the last frame but a resume anyway (the kill test can do that).
+  const Study study = ci_study({Override::parse("dem.end.time=0.3"), Override::parse("dem.output.vtk=false")});
+  const fs::path dir = fresh_dir("finished");
+  const RunSummary done = run_study(study, {dir, false, true});
+  const RunSummary again = run_study(study, {dir, true, true});
+  EXPECT_EQ(again.frames, done.frames);
+  EXPECT_EQ(again.cycles, done.cycles);
+  EXPECT_FALSE(fs::exists(frame_path(dir, done.frames)));  // no duplicate final frame
+}
+
 TEST(RunStudy, ResumeRefusesAnotherStudyAndMissingCheckpoints) {
   const fs::path dir = fresh_dir("refuse");
   EXPECT_THROW(run_study(ci_study(), {dir, true, true}), std::runtime_error);  // nothing to resume
