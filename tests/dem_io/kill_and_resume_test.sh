@@ -8,7 +8,8 @@ source_dir=$2
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 study="$source_dir/studies/ci-small.toml"
-sets=(--set dem.end.time=1.0 --set dem.output.checkpoint_interval=0.02 --set dem.output.vtk=false --quiet)
+sets=(--set dem.end.time=2.0 --set dem.end.equilibrium=false --set dem.output.checkpoint_interval=0.02
+      --set dem.output.vtk=false --quiet)
 
 "$diefill" dem "$study" "${sets[@]}" --out "$work/whole" >/dev/null || { echo "FAIL: uninterrupted run"; exit 1; }
 
