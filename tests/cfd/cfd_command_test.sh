@@ -5,10 +5,7 @@
 set -u
 diefill=$1
 source_dir=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+. "$source_dir/tests/lib/cli_test_lib.sh"
 study="$source_dir/studies/ci-small.toml"
 
 "$diefill" cfd "$study" --generate-only --out "$work/cases" >"$work/out" 2>&1 || fail "generate-only failed: $(cat "$work/out")"
@@ -19,19 +16,10 @@ for m in interfoam kinetic; do  # ci-small's cfd.models
 done
 "$diefill" check "$work/cases/interfoam/diefill-study.toml" >/dev/null 2>&1 || fail "the recorded study does not check"
 
-expect_error() {
-  local name=$1 pattern=$2; shift 2
-  if "$diefill" "$@" >"$work/out" 2>"$work/err"; then
-    fail "$name: exited 0"
-  elif ! grep -qE -- "$pattern" "$work/err"; then
-    fail "$name: stderr lacks /$pattern/: $(cat "$work/err")"
-  fi
-}
-expect_error unknown-model "unknown CFD model 'vof'" cfd "$study" --generate-only --model vof --out "$work/x"
+expect_error unknown-model "unknown CFD model 'vof'" -- cfd "$study" --generate-only --model vof --out "$work/x"
 mkdir -p "$work/mine/interfoam" && touch "$work/mine/interfoam/notes.txt"
-expect_error not-a-case "holds no DieFill case" cfd "$study" --generate-only --model interfoam --out "$work/mine"
+expect_error not-a-case "holds no DieFill case" -- cfd "$study" --generate-only --model interfoam --out "$work/mine"
 [ -f "$work/mine/interfoam/notes.txt" ] || fail "not-a-case: the folder was touched"
-expect_error bad-set "cfd.time_step" cfd "$study" --generate-only --set cfd.time_step=-1 --out "$work/y"
+expect_error bad-set "cfd.time_step" -- cfd "$study" --generate-only --set cfd.time_step=-1 --out "$work/y"
 
-if [ $failures -gt 0 ]; then echo "$failures check(s) failed"; exit 1; fi
-echo "all cfd-command tests passed"
+finish cfd-command

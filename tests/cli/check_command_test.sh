@@ -5,20 +5,7 @@
 set -u
 diefill=$1
 source_dir=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
-
-# expect_error NAME PATTERN -- ARGS...: the command fails and stderr matches PATTERN.
-expect_error() {
-  local name=$1 pattern=$2; shift 3
-  if "$diefill" "$@" >"$work/out" 2>"$work/err"; then
-    fail "$name: exited 0"
-  elif ! grep -qE -- "$pattern" "$work/err"; then
-    fail "$name: stderr lacks /$pattern/: $(cat "$work/err")"
-  fi
-}
+. "$source_dir/tests/lib/cli_test_lib.sh"
 
 for study in thesis-model1 thesis-model2 ci-small; do
   "$diefill" check "$source_dir/studies/$study.toml" --svg "$work/$study.svg" >"$work/out" 2>&1 || fail "$study: check failed: $(cat "$work/out")"
@@ -47,5 +34,4 @@ expect_error slanted "slanted.toml:.*edge 7.*not axis-parallel" -- check "$work/
 expect_error unwritable-svg "cannot write $work/no/such/dir/die.svg" -- check "$model1" --svg "$work/no/such/dir/die.svg"
 [ -z "$(ls "$work" | grep '\.tmp\.')" ] || fail "a temporary file was left behind"
 
-if [ $failures -gt 0 ]; then echo "$failures check(s) failed"; exit 1; fi
-echo "all check-command tests passed"
+finish check-command

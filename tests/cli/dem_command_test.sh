@@ -7,21 +7,8 @@
 set -u
 diefill=$1
 source_dir=$2
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-fail() { echo "FAIL: $*"; failures=$((failures + 1)); }
+. "$source_dir/tests/lib/cli_test_lib.sh"
 study="$source_dir/studies/ci-small.toml"
-
-expect_error() {
-  local name=$1 pattern=$2; shift 3
-  if "$diefill" "$@" >"$work/out" 2>"$work/err"; then
-    fail "$name: exited 0"
-  elif ! grep -qE -- "$pattern" "$work/err"; then
-    fail "$name: stderr lacks /$pattern/: $(tail -c 600 "$work/err")"
-  fi
-  if find "$work" -name '*.tmp.*' | grep -q .; then fail "$name: left a temporary file"; fi
-}
 
 "$diefill" dem "$study" --quiet --out "$work/ok" >"$work/out" 2>&1 || fail "ci-small run failed: $(cat "$work/out")"
 grep -q "ended by" "$work/out" || fail "no summary line: $(cat "$work/out")"
@@ -39,5 +26,4 @@ touch "$work/a-file"
 expect_error unwritable "$work/a-file/dem" -- dem "$study" --quiet --out "$work/a-file/dem"
 expect_error resume-nothing "no checkpoint to resume from" -- dem "$study" --quiet --out "$work/empty" --resume
 
-if [ $failures -gt 0 ]; then echo "$failures check(s) failed"; exit 1; fi
-echo "all dem-command tests passed"
+finish dem-command
