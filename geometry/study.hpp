@@ -87,6 +87,7 @@ struct DemEnd {
 struct DemOutput {
   double frame_interval = 0.05;       // s of simulated time between HDF5/VTK frames
   double checkpoint_interval = 0.25;  // s of simulated time between checkpoints
+  double checkpoint_wall_seconds = 300.0;  // and at most this much run time between two
   bool vtk = true;                    // also write ParaView files per frame
   bool operator==(const DemOutput&) const = default;
 };

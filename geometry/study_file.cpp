@@ -353,6 +353,12 @@ Fill read_fill(Section s, const Die& die, const Powder& powder) {
   if (has_packing) {
     f.packing = s.number("packing", std::nullopt, [&](double v) { return v > 0.0 && v <= densest; },
                          fmt::format("an area fraction in (0, {:.4f}] (hexagonal packing)", densest));
+    const double count = *f.packing * f.region.area() / powder.mean_disk_area();
+    if (count > 100'000'000.0) {
+      s.fail("packing", fmt::format("gives {:.3g} particles of radius {:g}-{:g} m in the fill region, more than the "
+                                    "100 million a study may ask for: use larger particles or a smaller region.",
+                                    count, powder.radius_min, powder.radius_max));
+    }
   }
   if (f.count) {
     const double needed = *f.count * powder.mean_disk_area() / f.region.area();
@@ -453,6 +459,8 @@ DemSettings read_dem(Section s) {
     Section o = s.section("output");
     d.output.frame_interval = o.number("frame_interval", 0.05, positive, "a simulated time > 0 in seconds");
     d.output.checkpoint_interval = o.number("checkpoint_interval", 0.25, positive, "a simulated time > 0 in seconds");
+    d.output.checkpoint_wall_seconds = o.number("checkpoint_wall_seconds", 300.0, positive,
+                                                "a wall-clock time > 0 in seconds between checkpoints");
     d.output.vtk = o.boolean("vtk", true);
     o.finish();
   }
@@ -812,7 +820,8 @@ std::string to_toml(const Study& s) {
       {"measure", measure_table(d.measure)},
       {"history", history_table(d.history)},
       {"output", toml::table{{"frame_interval", d.output.frame_interval},
-                             {"checkpoint_interval", d.output.checkpoint_interval}, {"vtk", d.output.vtk}}}});
+                             {"checkpoint_interval", d.output.checkpoint_interval},
+                             {"checkpoint_wall_seconds", d.output.checkpoint_wall_seconds}, {"vtk", d.output.vtk}}}});
 
   toml::array models;
   for (const std::string& m : s.cfd.models) models.push_back(m);

@@ -4,6 +4,7 @@ add_library(diefill_dem_io
   checkpoint.cpp
   run.cpp
   history.cpp
+  resources.cpp
 )
 add_library(diefill::dem_io ALIAS diefill_dem_io)
 target_link_libraries(diefill_dem_io

@@ -13,6 +13,7 @@
 #include "dem/io/checkpoint.hpp"
 #include "dem/io/frame.hpp"
 #include "dem/io/history.hpp"
+#include "dem/io/resources.hpp"
 #include "dem/simulation.hpp"
 #include "io/atomic_write.hpp"
 
@@ -97,6 +98,7 @@ class Progress {
 
 RunSummary run_study(const Study& study, const RunOptions& options) {
   const auto& dir = options.out_dir;
+  check_resources(study, dir);  // before anything is allocated or written
   prepare_output(dir, options.resume);
 
   Simulation<2> sim(study);
@@ -118,6 +120,7 @@ RunSummary run_study(const Study& study, const RunOptions& options) {
                                 : ParticleHistory(study.history_ids());
 
   const auto start = Clock::now();
+  auto last_checkpoint = start;
   const double wall_before = book.wall_seconds;
   const long first_cycle = sim.cycle();
   auto save_checkpoint = [&] {
@@ -162,9 +165,13 @@ RunSummary run_study(const Study& study, const RunOptions& options) {
     }
     if (sim.time() >= book.next_frame * frame_interval * (1.0 - 1e-12)) write_frame();
     if (sim.end_reason() != EndReason::running) break;
-    if (sim.time() >= book.next_checkpoint_time) {
+    // A checkpoint every checkpoint_interval of simulated time, and at least every
+    // checkpoint_wall_seconds of run time: neither changes the trajectory.
+    const bool due_by_time = sim.time() >= book.next_checkpoint_time;
+    if (due_by_time || seconds_since(last_checkpoint) >= study.dem.output.checkpoint_wall_seconds) {
+      if (due_by_time) book.next_checkpoint_time += study.dem.output.checkpoint_interval;
       save_checkpoint();
-      book.next_checkpoint_time += study.dem.output.checkpoint_interval;
+      last_checkpoint = Clock::now();
     }
     if (stop_signal != 0) {
       save_checkpoint();

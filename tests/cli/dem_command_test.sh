@@ -3,7 +3,8 @@
 # and that each kind of bad input or fault stops it with one clear message, a
 # non-zero exit and no half-written file: a fixed step above critical, a fill
 # region that cannot hold the count, a leak through an open edge, an unwritable
-# output folder, and --resume with nothing to resume.
+# output folder, --resume with nothing to resume, and a study needing more memory
+# or disk than the machine has (refused before anything is written).
 set -u
 diefill=$1
 source_dir=$2
@@ -25,5 +26,20 @@ expect_error leak "left the die .* open edge 10" -- \
 touch "$work/a-file"
 expect_error unwritable "$work/a-file/dem" -- dem "$study" --quiet --out "$work/a-file/dem"
 expect_error resume-nothing "no checkpoint to resume from" -- dem "$study" --quiet --out "$work/empty" --resume
+
+# A study the machine cannot hold is refused up front, with its estimate.
+sed -e 's/^count = 200/packing = 0.5/' -e 's/^radius_min = 0.004/radius_min = 1.0e-5/' \
+    -e 's/^radius_max = 0.005/radius_max = 1.0e-5/' "$study" >"$work/huge.toml"
+free_bytes=$(df --output=avail -B1 "$work" | tail -1)
+if [ "$free_bytes" -lt 700000000000 ]; then  # the 40 million particles' frames need ~717 GiB
+  expect_error too-much-disk "would write about [0-9.]+ GiB .* frames" -- dem "$work/huge.toml" --out "$work/huge"
+  [ ! -e "$work/huge" ] || fail "too-much-disk: the output folder was created"
+fi
+sed -e 's/^radius_min = 1.0e-5/radius_min = 7.0e-6/' -e 's/^radius_max = 1.0e-5/radius_max = 7.0e-6/' \
+    "$work/huge.toml" >"$work/huger.toml"
+available_kib=$(awk '/MemAvailable/ {print $2}' /proc/meminfo)
+if [ "$available_kib" -lt 30000000 ]; then  # 82 million particles need ~30 GiB
+  expect_error too-much-memory "needs about [0-9.]+ GiB of memory for [0-9]+ particles" -- dem "$work/huger.toml" --out "$work/huger"
+fi
 
 finish dem-command

@@ -143,6 +143,21 @@ TEST(RunStudy, InterruptedRunResumesBitForBit) {
   }
 }
 
+TEST(RunStudy, WallClockCheckpointsLeaveTheRunUnchanged) {
+  // Checkpoints every few milliseconds of run time (none by simulated time) give the
+  // same final state as a run with only its final checkpoint.
+  const auto base = std::vector<Override>{Override::parse("dem.end.time=0.4"), Override::parse("dem.output.vtk=false"),
+                                          Override::parse("dem.output.checkpoint_interval=1000")};
+  auto often = base;
+  often.push_back(Override::parse("dem.output.checkpoint_wall_seconds=0.005"));
+  const fs::path a = fresh_dir("wall_rare"), b = fresh_dir("wall_often");
+  const RunSummary rare = run_study(ci_study(base), {a, false, true});
+  const RunSummary frequent = run_study(ci_study(often), {b, false, true});
+  EXPECT_TRUE(fs::exists(b / "checkpoint.previous.h5"));  // more than the final checkpoint was written
+  EXPECT_EQ(frequent.cycles, rare.cycles);
+  EXPECT_EQ(final_positions(b, frequent.frames), final_positions(a, rare.frames));
+}
+
 TEST(RunStudy, ResumingAFinishedRunAddsNothing) {
   // A kill that lands after the last frame but a resume anyway (the kill test can do that).
   const Study study = ci_study({Override::parse("dem.end.time=0.3"), Override::parse("dem.output.vtk=false")});

@@ -192,6 +192,10 @@ TEST(StudyFileErrors, OtherChecks) {
   expect_error(replace(kValid, "cell_size = 0.01", "cell_size = 0.01\nmodels = [\"vof\"]"),
                {"cfd.models", "interfoam, kinetic, mixing"});
   expect_error(replace(kValid, "count = 100", "count = 100.5"), {"powder.fill.count", "whole number"});
+  // A packing of tiny particles that would ask for billions of them is refused on load.
+  expect_error(replace(replace(replace(kValid, "count = 100", "packing = 0.5"), "radius_min = 0.004", "radius_min = 1e-6"),
+                       "radius_max = 0.005", "radius_max = 1e-6"),
+               {"powder.fill.packing", "100 million"});
 }
 
 }  // namespace
