@@ -595,7 +595,6 @@ void apply_override(toml::table& root, const Override& o, const std::string& fil
     if (!n->is_table()) throw StudyError(file + ": --set " + o.key + ": " + parts[i] + " is a value, not a section.");
     t = n->as_table();
   }
-  toml::node_view<toml::node> value;
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + o.value);
