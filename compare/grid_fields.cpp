@@ -28,6 +28,11 @@ const std::vector<double>& require(const CfdResult& cfd, const std::string& name
 
 }  // namespace
 
+std::string powder_velocity_field(const CfdResult& cfd, const CfdPhases& phases) {
+  const std::string phase = phases.powder_field.substr(phases.powder_field.find('.') + 1);
+  return cfd.vectors.count("U." + phase) ? "U." + phase : "U";
+}
+
 std::vector<std::pair<std::string, const std::vector<double>*>> GridFields::scalar_fields() const {
   return {{"inside_fraction", &inside},
           {"cfd_alpha", &cfd_alpha},
@@ -90,9 +95,7 @@ GridFields build_grid_fields(const Study& study, const DemFrame& dem, const CfdR
     for (double& v : f.cfd_pressure) v -= atmosphere;
   }
   {
-    const std::string velocity_name = cfd.vectors.count("U." + phases.powder_field.substr(phases.powder_field.find('.') + 1))
-                                          ? "U." + phases.powder_field.substr(phases.powder_field.find('.') + 1)
-                                          : "U";
+    const std::string velocity_name = powder_velocity_field(cfd, phases);
     f.cfd_velocity.assign(cells, Eigen::Vector2d::Constant(nan));
     if (auto it = cfd.vectors.find(velocity_name); it != cfd.vectors.end()) {
       std::vector<double> ux(it->second.size()), uy(it->second.size());

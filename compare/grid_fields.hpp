@@ -25,6 +25,9 @@ struct CfdPhases {
   double packed_fraction = 1.0;  // the powder field's value in packed powder (alpha_max for kinetic)
 };
 
+// The powder phase's velocity field in `cfd`: U.<phase> (twoPhaseEulerFoam), else U.
+std::string powder_velocity_field(const CfdResult& cfd, const CfdPhases& phases);
+
 struct GridFields {
   geometry::UniformGrid grid;
   std::vector<double> inside;  // share of each cell inside the die

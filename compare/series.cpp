@@ -34,7 +34,7 @@ void write_series(const fs::path& path, const Study& study, const fs::path& dem_
     const auto alpha = mapping.apply(cfd.scalars.at(phases.powder_field));
     const auto p = cfd.scalars.count("p") ? mapping.apply(cfd.scalars.at("p")) : std::vector<double>(cells, NAN);
     std::vector<double> ux(cfd.cells.size(), NAN), uy(cfd.cells.size(), NAN);
-    const std::string u_name = cfd.vectors.count("U." + phases.powder_field.substr(6)) ? "U." + phases.powder_field.substr(6) : "U";
+    const std::string u_name = powder_velocity_field(cfd, phases);
     if (auto it = cfd.vectors.find(u_name); it != cfd.vectors.end()) {
       for (size_t c = 0; c < ux.size(); ++c) {
         ux[c] = it->second[c].x();

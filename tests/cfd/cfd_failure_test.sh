@@ -6,13 +6,8 @@
 set -u
 diefill=$1
 source_dir=$2
-bashrc=${DIEFILL_OPENFOAM_BASHRC:-/usr/share/openfoam/etc/bashrc}
-if [ ! -f "$bashrc" ]; then
-  echo "SKIPPED: OpenFOAM is not installed ($bashrc is missing)."
-  exit 77
-fi
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+. "$source_dir/tests/lib/cli_test_lib.sh"
+require_openfoam
 if "$diefill" cfd "$source_dir/studies/ci-small.toml" --model interfoam --quiet --out "$work" \
      --set cfd.time_step=0.05 --set cfd.end_time=1 >"$work/out" 2>"$work/err"; then
   echo "FAIL: an impossible time step ran to the end: $(cat "$work/out")"

@@ -7,11 +7,8 @@ set -u
 diefill=$1
 source_dir=$2
 runs=$3
-bashrc=${DIEFILL_OPENFOAM_BASHRC:-/usr/share/openfoam/etc/bashrc}
-if [ ! -f "$bashrc" ]; then
-  echo "SKIPPED: OpenFOAM is not installed ($bashrc is missing); install Debian's openfoam package."
-  exit 77
-fi
+. "$source_dir/tests/lib/cli_test_lib.sh"
+require_openfoam
 rm -rf "$runs"
 study="$source_dir/studies/ci-small.toml"
 start=$(date +%s)

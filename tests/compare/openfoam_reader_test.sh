@@ -3,11 +3,10 @@
 # copy decomposed into two processor folders (not reconstructed).
 set -u
 diefill=$1 test_binary=$2
-bashrc=${DIEFILL_OPENFOAM_BASHRC:-/usr/share/openfoam/etc/bashrc}
-[ -f "$bashrc" ] || { echo "SKIPPED: OpenFOAM is not installed ($bashrc is missing)."; exit 77; }
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
 study=$3
+source_dir=$(cd "$(dirname "$study")/.." && pwd)
+. "$source_dir/tests/lib/cli_test_lib.sh"
+require_openfoam
 "$diefill" cfd "$study" --model interfoam --quiet --set cfd.end_time=0.05 --set cfd.write_interval=0.05 \
   --out "$work/serial" >/dev/null || exit 1
 "$diefill" cfd "$study" --model interfoam --quiet --generate-only --np 2 --out "$work/parts" >/dev/null || exit 1

@@ -7,13 +7,8 @@
 set -u
 diefill=$1
 source_dir=$2
-bashrc=${DIEFILL_OPENFOAM_BASHRC:-/usr/share/openfoam/etc/bashrc}
-if [ ! -f "$bashrc" ]; then
-  echo "SKIPPED: OpenFOAM is not installed ($bashrc is missing)."
-  exit 77
-fi
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
+. "$source_dir/tests/lib/cli_test_lib.sh"
+require_openfoam
 cd "$work" || exit 1
 "$diefill" study "$source_dir/studies/ci-small.toml" --quiet >"$work/first.log" 2>&1 || { cat "$work/first.log"; echo "FAIL: the study failed"; exit 1; }
 grep -q "Report: out/ci-small/report/index.html" "$work/first.log" || { echo "FAIL: no report path printed"; exit 1; }

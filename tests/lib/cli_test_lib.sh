@@ -5,6 +5,7 @@
 #                                           PATTERN (extended regex) on stderr and
 #                                           leave no temporary file in $work
 #   finish NAME                             exit 1 if anything failed
+#   require_openfoam                        exit 77 (ctest: skipped) without OpenFOAM
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 failures=0
@@ -24,4 +25,12 @@ expect_error() {
 finish() {
   if [ "$failures" -gt 0 ]; then echo "$failures check(s) failed"; exit 1; fi
   echo "all $1 tests passed"
+}
+
+require_openfoam() {
+  bashrc=${DIEFILL_OPENFOAM_BASHRC:-/usr/share/openfoam/etc/bashrc}
+  if [ ! -f "$bashrc" ]; then
+    echo "SKIPPED: OpenFOAM is not installed ($bashrc is missing); install Debian's openfoam package."
+    exit 77
+  fi
 }
