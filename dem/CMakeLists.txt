@@ -18,7 +18,7 @@ target_link_libraries(diefill_dem
   PUBLIC diefill::geometry Eigen3::Eigen
   PRIVATE fmt::fmt diefill_warnings OpenMP::OpenMP_CXX)
 # sqrt without the errno branch: the contact loop takes one per contact.
-target_compile_options(diefill_dem PRIVATE -fno-math-errno)
+target_compile_options(diefill_dem PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
 
 # Throughput on a model-1-like settling bed (particle-steps per second).
 add_executable(dem_throughput throughput.cpp)

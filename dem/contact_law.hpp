@@ -115,22 +115,24 @@ struct ContactLaw {
 
 // What a law needs to know about one contact. `normal` points from particle i
 // to the other body; `relative_velocity` is i's velocity relative to the other
-// body at the contact point (spin included).
-template <int dim>
+// body at the contact point (spin included). Vec is the dimension's Eigen
+// vector, or in the vectorized force loop a plain one (pair_lanes.hpp).
+template <int dim, typename Vec = typename Dimension<dim>::Vec>
 struct ContactState {
-  using Vec = typename Dimension<dim>::Vec;
   double overlap;
   Vec normal;
   Vec relative_velocity;
-  double effective_mass;
+  // sqrt(m*), m* = m_i m_j / (m_i + m_j) (on a wall m_i): the dashpots scale
+  // with sqrt(k m*) = sqrt(k) sqrt(m*), and a pair's sqrt(m*) is fixed, so the
+  // force loop takes it from a table built with the neighbour list.
+  double root_effective_mass;
   double dt;
   Vec shear_force;  // stored from the last step: the shear history on i
   double effective_radius = 0.0;  // R* = R_i R_j / (R_i + R_j); on a wall R_i (used by hertz_mindlin)
 };
 
-template <int dim>
+template <int dim, typename Vec = typename Dimension<dim>::Vec>
 struct ContactForce {
-  using Vec = typename Dimension<dim>::Vec;
   double normal_force;  // >= 0, pushes i away from the other body
   Vec shear_force;      // on i, in the current contact plane
   // What to store for the next step: the shear force without its dashpot
@@ -138,28 +140,37 @@ struct ContactForce {
   Vec shear_history;
 };
 
-template <int dim>
-inline ContactForce<dim> evaluate_hertz_mindlin(const ContactLaw& law, const ContactState<dim>& s);
+template <int dim, typename Vec>
+inline ContactForce<dim, Vec> evaluate_hertz_mindlin(const ContactLaw& law, const ContactState<dim, Vec>& s);
+
+template <int dim, typename Vec>
+inline ContactForce<dim, Vec> evaluate_linear(const ContactLaw& law, const ContactState<dim, Vec>& s);
 
 // The contact force on particle i. Pure: same state, same force.
-template <int dim>
-inline ContactForce<dim> evaluate(const ContactLaw& law, const ContactState<dim>& s) {
-  using Vec = typename Dimension<dim>::Vec;
-  if (law.model == ContactModel::hertz_mindlin) return evaluate_hertz_mindlin(law, s);
+template <int dim, typename Vec>
+inline ContactForce<dim, Vec> evaluate(const ContactLaw& law, const ContactState<dim, Vec>& s) {
+  return law.model == ContactModel::hertz_mindlin ? evaluate_hertz_mindlin(law, s) : evaluate_linear(law, s);
+}
+
+// PFC's linear law: spring and dashpot along the normal, an incremental shear
+// spring capped by Coulomb friction.
+//
+// Both laws are written without branches (a choice is a factor or a select):
+// the force loop runs them over many contacts at once as vector lanes
+// (pair_lanes.hpp), where a branch would stop the compiler vectorizing.
+template <int dim, typename Vec>
+inline ContactForce<dim, Vec> evaluate_linear(const ContactLaw& law, const ContactState<dim, Vec>& s) {
   const double normal_speed = s.relative_velocity.dot(s.normal);  // > 0: approaching
-  double fn = law.normal.kn * s.overlap;
-  if (law.dashpot.damping_ratio > 0.0) {
-    const double c = 2.0 * law.dashpot.damping_ratio * std::sqrt(law.normal.kn * s.effective_mass);
-    fn += c * normal_speed;
-  }
-  fn = std::max(fn, 0.0);  // no attraction
+  // zeta = 0: c = 0, no dashpot.
+  const double c = 2.0 * law.dashpot.damping_ratio * std::sqrt(law.normal.kn) * s.root_effective_mass;
+  const double fn = std::max(law.normal.kn * s.overlap + c * normal_speed, 0.0);  // no attraction
 
   const Vec tangential_velocity = s.relative_velocity - normal_speed * s.normal;
   Vec fs = Dimension<dim>::rotate_into_plane(s.shear_force, s.normal);
   fs -= (law.shear.ks * s.dt) * tangential_velocity;
   const double cap = law.shear.friction * fn;
   const double fs2 = fs.squaredNorm();
-  if (fs2 > cap * cap) fs *= cap / std::sqrt(fs2);  // slipping: Coulomb cap
+  fs *= fs2 > cap * cap ? cap / std::sqrt(fs2) : 1.0;  // slipping: Coulomb cap
   return {fn, fs, fs};
 }
 
@@ -179,32 +190,26 @@ inline ContactForce<dim> evaluate(const ContactLaw& law, const ContactState<dim>
 // the rebound then ends a little before zero overlap and an impact's
 // restitution is somewhat above e (0.550 for e = 0.5, 0.902 for e = 0.9;
 // tests/dem/hertz_mindlin_test.cpp).
-template <int dim>
-inline ContactForce<dim> evaluate_hertz_mindlin(const ContactLaw& law, const ContactState<dim>& s) {
-  using Vec = typename Dimension<dim>::Vec;
+template <int dim, typename Vec>
+inline ContactForce<dim, Vec> evaluate_hertz_mindlin(const ContactLaw& law, const ContactState<dim, Vec>& s) {
   const double normal_speed = s.relative_velocity.dot(s.normal);  // > 0: approaching
   const double contact_radius = std::sqrt(s.effective_radius * s.overlap);
   const double sn = 2.0 * law.hertz.effective_youngs_modulus * contact_radius;
   const double kt = 8.0 * law.hertz.effective_shear_modulus * contact_radius;
-  double fn = (2.0 / 3.0) * sn * s.overlap;  // 4/3 E* sqrt(R*) delta^(3/2)
   const Vec tangential_velocity = s.relative_velocity - normal_speed * s.normal;
-  Vec tangential_damping = Vec::Zero();
-  const double zeta = law.dashpot.damping_ratio;
-  if (zeta > 0.0) {
-    fn += 2.0 * zeta * std::sqrt(sn * s.effective_mass) * normal_speed;
-    tangential_damping = (2.0 * zeta * std::sqrt(kt * s.effective_mass)) * tangential_velocity;
-  }
-  fn = std::max(fn, 0.0);  // no attraction
+  // zeta = 0: no dashpots.
+  const double damping = 2.0 * law.dashpot.damping_ratio * s.root_effective_mass;
+  const Vec tangential_damping = (damping * std::sqrt(kt)) * tangential_velocity;
+  // 4/3 E* sqrt(R*) delta^(3/2) + gamma_n v_n, never pulling.
+  const double fn = std::max((2.0 / 3.0) * sn * s.overlap + damping * std::sqrt(sn) * normal_speed, 0.0);
 
   Vec fs = Dimension<dim>::rotate_into_plane(s.shear_force, s.normal);
   fs -= (kt * s.dt) * tangential_velocity;
   const double cap = law.shear.friction * fn;
   const double fs2 = fs.squaredNorm();
-  if (fs2 > cap * cap) {  // slipping: Coulomb cap, no tangential dashpot
-    fs *= cap / std::sqrt(fs2);
-    return {fn, fs, fs};
-  }
-  return {fn, fs - tangential_damping, fs};
+  const bool slipping = fs2 > cap * cap;  // Coulomb cap, and no tangential dashpot
+  fs *= slipping ? cap / std::sqrt(fs2) : 1.0;
+  return {fn, fs - (slipping ? 0.0 : 1.0) * tangential_damping, fs};
 }
 
 }  // namespace diefill::dem

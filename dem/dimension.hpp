@@ -41,7 +41,8 @@ struct Dimension<2> {
   // The stored shear force turned into the current contact plane. In 2D the
   // plane is a line: keep the tangential component only (the rotation per
   // step is tiny, so the magnitude lost, ~angle^2/2, is negligible).
-  static Vec rotate_into_plane(const Vec& shear, const Vec& normal) {
+  template <typename V>
+  static V rotate_into_plane(const V& shear, const V& normal) {
     return shear - shear.dot(normal) * normal;
   }
 };
@@ -68,12 +69,12 @@ struct Dimension<3> {
     return -alpha * torque.cwiseAbs().cwiseProduct(omega.cwiseSign());
   }
   // Project onto the tangent plane and restore the magnitude (a rotation).
-  static Vec rotate_into_plane(const Vec& shear, const Vec& normal) {
+  template <typename V>
+  static V rotate_into_plane(const V& shear, const V& normal) {
     const double before = shear.squaredNorm();
-    Vec rotated = shear - shear.dot(normal) * normal;
+    V rotated = shear - shear.dot(normal) * normal;
     const double after = rotated.squaredNorm();
-    if (after > 0.0) rotated *= std::sqrt(before / after);
-    return rotated;
+    return rotated * (after > 0.0 ? std::sqrt(before / after) : 1.0);  // a select, no branch (pair_lanes.hpp)
   }
 };
 

@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "dem/generation.hpp"
+#include "dem/pair_lanes.hpp"
 #include "dem/spatial_sort.hpp"
 
 namespace diefill::dem {
@@ -181,9 +182,9 @@ void Simulation<dim>::derive_particle_constants() {
   const std::size_t n = particles_.size();
   inverse_mass_.resize(n);
   inverse_inertia_.resize(n);
-  free_step_ratio_.resize(n);
+  free_step_rate_.resize(n);
   unbalanced_.assign(n, 0.0);
-  pair_contacts_.assign(n, 0);
+  pair_sums_.assign(n, PairSums{});
   const double k_max = std::max(settings_.particle_law.max_stiffness(), settings_.wall_law.max_stiffness());
   const double ks_max = std::max(settings_.particle_law.shear.ks, settings_.wall_law.shear.ks);
   // hertz_mindlin: the laws add no linear stiffness, so every particle's
@@ -191,18 +192,15 @@ void Simulation<dim>::derive_particle_constants() {
   const bool hertz = settings_.particle_law.model == ContactModel::hertz_mindlin;
   double mgr = 0.0;
   for (std::size_t p = 0; p < n; ++p) {
-    const double m = particles_.mass[p], inertia = particles_.inertia[p], r = particles_.radius[p];
+    const double m = particles_.mass[p], r = particles_.radius[p];
     inverse_mass_[p] = 1.0 / m;
-    inverse_inertia_[p] = 1.0 / inertia;
-    double ratio;
+    inverse_inertia_[p] = 1.0 / particles_.inertia[p];
     if (hertz) {
       const double rayleigh = rayleigh_time_step_of<dim>(r, m, settings_.particle_material);
-      ratio = rayleigh * rayleigh;
+      free_step_rate_[p] = 1.0 / (rayleigh * rayleigh);
     } else {
-      ratio = m / k_max;
-      if (ks_max > 0.0) ratio = std::min(ratio, inertia / (ks_max * r * r));
+      free_step_rate_[p] = contact_rate(Eigen::Array2d(k_max, ks_max), inverse_mass_[p], inverse_inertia_[p], r);
     }
-    free_step_ratio_[p] = ratio;
     mgr += m * r;
   }
   mean_mgr_ = n > 0 ? settings_.gravity.norm() * mgr / static_cast<double>(n) : 0.0;
@@ -327,6 +325,13 @@ void Simulation<dim>::build_gather_index() {
               [](const Incoming& a, const Incoming& b) { return a.particle < b.particle || (a.particle == b.particle && a.slot < b.slot); });
   }
   pair_results_.resize(cross_pairs_.size());
+
+  // sqrt(m*) of every entry, for the dashpots (see ContactState).
+  pair_root_mass_.resize(pairs_.size());
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const auto i = static_cast<std::size_t>(pairs_[k].i), j = static_cast<std::size_t>(pairs_[k].j);
+    pair_root_mass_[k] = std::sqrt(1.0 / (inverse_mass_[i] + inverse_mass_[j]));
+  }
 }
 
 // ---------------------------------------------------------------------------
@@ -352,85 +357,146 @@ void Simulation<dim>::build_gather_index() {
 // minimum and an "or", combined in share order; the unbalanced force sum for
 // the equilibrium check is taken serially from per-particle values.
 
-// (flatten: the contact law inlined into the loop.)
+// The list path runs in chunks of PairLanes' capacity, in three passes over
+// each: the first finds the entries that touch now or touched last step (a
+// branch-free append: whether an entry touches is a pattern no branch
+// predictor learns), the second runs the contact law over those entries as
+// vector lanes (pair_lanes.hpp), the third adds the forces in list order.
 template <int dim>
 template <bool to_slots>
-[[gnu::flatten]] void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end,
-                                                          std::size_t particle_end, std::size_t slot) {
-  using D = Dimension<dim>;
+void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, std::size_t particle_end,
+                                          std::size_t slot) {
+  using Lanes = PairLanes<dim>;
+  constexpr std::size_t chunk = Lanes::capacity;
   const Vec* x = particles_.position.data();
   const Vec* v = particles_.velocity.data();
   const Spin* w = particles_.spin.data();
   const double* radius = particles_.radius.data();
-  const double dt = dt_;
-  const ContactLaw& law = settings_.particle_law;
-  const bool needs_mass = law.dashpot.damping_ratio > 0.0;
-  const bool needs_radius = law.model == ContactModel::hertz_mindlin;
-  const double* inverse_mass = inverse_mass_.data();
+  const double* root_mass = pair_root_mass_.data();
   PairContact<dim>* pairs = pairs_.data();
   PairResult* results = pair_results_.data();
-  Vec* force = particles_.force.data();
-  Spin* torque = particles_.torque.data();
-  std::int32_t* contacts = pair_contacts_.data();
+  PairSums* sums = pair_sums_.data();
   const std::int32_t* cross_pairs = cross_pairs_.data();
   const double period_z = settings_.period_z;
-  // to_slots: [begin, end) are slots of crossing pairs; otherwise pairs of the list.
-  for (std::size_t at = begin; at < end; ++at) {
-    const std::size_t k = to_slots ? static_cast<std::size_t>(cross_pairs[at]) : at;
-    PairContact<dim>& c = pairs[k];
-    if (!to_slots && static_cast<std::size_t>(c.j) >= particle_end) {
-      // A crossing pair, evaluated in the first pass: its i side, at its place in the list.
-      const PairResult& r = results[slot++];
-      if (c.normal_force < 0.0) continue;
-      force[c.i] += r.force;
-      torque[c.i] += r.torque_i;
-      ++contacts[c.i];
-      continue;
-    }
+  const bool hertz = settings_.particle_law.model == ContactModel::hertz_mindlin;
+
+  Lanes lanes;
+  std::size_t entry[chunk];  // the list entry of each lane
+  const auto separation = [&](const PairContact<dim>& c) {
     Vec d = x[c.j] - x[c.i];
-    if constexpr (dim == 3) {
-      d.z() = nearest_image_z(d.z(), period_z);
+    if constexpr (dim == 3) d.z() = nearest_image_z(d.z(), period_z);
+    return d;
+  };
+  // Lane m from list entry entry[m], whose separation is already in place.
+  const auto gather = [&](std::size_t m) {
+    const PairContact<dim>& c = pairs[entry[m]];
+    const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
+    Lanes::put(lanes.velocity, m, v[i] - v[j]);
+    Lanes::put_spin(lanes.weighted_spin, m, radius[i] * w[i] + radius[j] * w[j]);
+    Lanes::put_spin(lanes.spin_sum, m, w[i] + w[j]);
+    Lanes::put(lanes.shear, m, c.shear);
+    lanes.radius_i[m] = radius[i];
+    lanes.radius_j[m] = radius[j];
+    lanes.root_mass[m] = root_mass[entry[m]];
+  };
+  const auto run_law = [&](std::size_t count) {
+    if (hertz) {
+      evaluate_lanes<dim, true>(lanes, count, settings_.particle_law, dt_);
+    } else {
+      evaluate_lanes<dim, false>(lanes, count, settings_.particle_law, dt_);
     }
-    const double d2 = d.squaredNorm();
-    const double reach = radius[c.i] + radius[c.j];
-    if (d2 >= reach * reach) {  // apart: the contact (if any) has opened
-      c.normal_force = open_contact;
-      c.shear.setZero();
-      continue;
+  };
+  // The entry's new history; false if its bodies are apart.
+  const auto store_history = [&](std::size_t m) {
+    PairContact<dim>& c = pairs[entry[m]];
+    c.normal_force = lanes.normal_force[m];
+    c.shear = Lanes::get(lanes.shear_history, m);
+    return c.normal_force >= 0.0;
+  };
+
+  if constexpr (to_slots) {  // [begin, end) are slots of crossing pairs
+    for (std::size_t first = begin; first < end; first += chunk) {
+      const std::size_t count = std::min(end - first, chunk);
+      for (std::size_t m = 0; m < count; ++m) {
+        entry[m] = static_cast<std::size_t>(cross_pairs[first + m]);
+        Lanes::put(lanes.separation, m, separation(pairs[entry[m]]));
+        gather(m);
+      }
+      run_law(count);
+      for (std::size_t m = 0; m < count; ++m) {
+        if (!store_history(m)) continue;
+        PairResult& r = results[first + m];
+        r.force = Lanes::get(lanes.force, m);
+        r.torque_i = Lanes::get_spin(lanes.torque_i, m);
+        r.torque_j = Lanes::get_spin(lanes.torque_j, m);
+      }
     }
-    const double distance = std::sqrt(d2);
-    const Vec n = d * (1.0 / distance);
-    const double overlap = reach - distance;
-    // Branch vectors to the contact point, in the middle of the overlap.
-    const double bi = radius[c.i] - 0.5 * overlap, bj = radius[c.j] - 0.5 * overlap;
-    ContactState<dim> s;
-    s.overlap = overlap;
-    s.normal = n;
-    // w_i x (b_i n) + w_j x (b_j n) in one cross product.
-    s.relative_velocity = v[c.i] - v[c.j] + D::spin_cross(bi * w[c.i] + bj * w[c.j], n);
-    s.effective_mass = needs_mass ? 1.0 / (inverse_mass[c.i] + inverse_mass[c.j]) : 0.0;
-    s.effective_radius = needs_radius ? radius[c.i] * radius[c.j] / reach : 0.0;
-    s.dt = dt;
-    s.shear_force = c.shear;
-    const ContactForce<dim> out = evaluate(law, s);
-    c.normal_force = out.normal_force;
-    c.shear = out.shear_history;
-    const Vec f = out.shear_force - out.normal_force * n;
-    const Spin moment = D::moment(n, out.shear_force);  // the torques are b_i and b_j times it
-    if constexpr (to_slots) {
-      PairResult& r = results[at];
-      r.force = f;
-      r.torque_i = bi * moment;
-      r.torque_j = bj * moment;
-    } else {  // add into the particles' accumulators in list order
-      force[c.i] += f;
-      force[c.j] -= f;
-      torque[c.i] += bi * moment;
-      torque[c.j] += bj * moment;
-      ++contacts[c.i];
-      ++contacts[c.j];
+    return;
+  }
+
+  // [begin, end) are list entries, ordered by (i, j). i's sums are kept in
+  // registers while its entries run (every j > i, so nothing else adds to i
+  // meanwhile); they start from what the pairs (k, i), k < i, added before.
+  // The additions are those of a loop that adds every entry into pair_sums_
+  // in list order, in the same order.
+  std::int32_t current = -1;
+  PairSums sums_i;
+  const auto switch_to = [&](std::int32_t i) {
+    if (current >= 0) sums[current] = sums_i;
+    current = i;
+    sums_i = sums[i];
+  };
+  for (std::size_t first = begin; first < end; first += chunk) {
+    const std::size_t last = std::min(end, first + chunk);
+    // 1. The entries that touch or did (their separation into the lanes).
+    std::size_t count = 0;
+    for (std::size_t k = first; k < last; ++k) {
+      const PairContact<dim>& c = pairs[k];
+      bool needed = true;  // a crossing pair: its slot is taken at its place in the list
+      Vec d = Vec::Constant(0.0);
+      if (static_cast<std::size_t>(c.j) < particle_end) {
+        d = separation(c);
+        const double reach = radius[c.i] + radius[c.j];
+        needed = (d.squaredNorm() < reach * reach) | (c.normal_force >= 0.0);
+      }
+      entry[count] = k;
+      Lanes::put(lanes.separation, count, d);
+      count += needed;
+    }
+    // 2. The law, lane by lane.
+    for (std::size_t m = 0; m < count; ++m) {
+      if (static_cast<std::size_t>(pairs[entry[m]].j) >= particle_end) {
+        lanes.set_apart(m);
+      } else {
+        gather(m);
+      }
+    }
+    run_law(count);
+    // 3. The forces, in list order.
+    for (std::size_t m = 0; m < count; ++m) {
+      const PairContact<dim>& c = pairs[entry[m]];
+      if (c.i != current) switch_to(c.i);
+      if (static_cast<std::size_t>(c.j) >= particle_end) {
+        // A crossing pair, evaluated in the first pass: its i side.
+        const PairResult& r = results[slot++];
+        if (c.normal_force < 0.0) continue;
+        sums_i.force += r.force;
+        sums_i.torque += r.torque_i;
+        ++sums_i.contacts;
+        continue;
+      }
+      if (!store_history(m)) continue;
+      const Vec f = Lanes::get(lanes.force, m);
+      PairSums& sums_j = sums[c.j];
+      sums_i.force += f;
+      sums_j.force -= f;
+      sums_i.torque += Lanes::get_spin(lanes.torque_i, m);
+      sums_j.torque += Lanes::get_spin(lanes.torque_j, m);
+      ++sums_i.contacts;
+      ++sums_j.contacts;
     }
   }
+  if (current >= 0) sums[current] = sums_i;
 }
 
 // The crossing pairs that end in particles [begin, end) (incoming_ entries
@@ -440,16 +506,15 @@ void Simulation<dim>::gather_incoming(std::size_t first, std::size_t last) {
   const PairContact<dim>* pairs = pairs_.data();
   const std::int32_t* cross_pairs = cross_pairs_.data();
   const PairResult* results = pair_results_.data();
-  Vec* force = particles_.force.data();
-  Spin* torque = particles_.torque.data();
-  std::int32_t* contacts = pair_contacts_.data();
+  PairSums* sums = pair_sums_.data();
   for (std::size_t a = first; a < last; ++a) {
     const Incoming& in = incoming_[a];
     if (pairs[cross_pairs[in.slot]].normal_force < 0.0) continue;
     const PairResult& r = results[in.slot];
-    force[in.particle] -= r.force;
-    torque[in.particle] += r.torque_j;
-    ++contacts[in.particle];
+    PairSums& into = sums[in.particle];
+    into.force -= r.force;
+    into.torque += r.torque_j;
+    ++into.contacts;
   }
 }
 
@@ -464,13 +529,10 @@ void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, b
   Spin* w = particles_.spin.data();
   const double* radius = particles_.radius.data();
   const double* mass = particles_.mass.data();
-  const double* inertia = particles_.inertia.data();
   const Vec* x_build = position_at_build_.data();
   const std::int32_t* wall_start = wall_start_.data();
   WallContact<dim>* wall_contacts = wall_contacts_.data();
-  Vec* accumulated_force = particles_.force.data();
-  Spin* accumulated_torque = particles_.torque.data();
-  std::int32_t* pair_contacts = pair_contacts_.data();
+  PairSums* sums = pair_sums_.data();
   const Vec g = settings_.gravity;
   const double alpha = settings_.local_damping;
   const double dt = dt_;
@@ -482,13 +544,11 @@ void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, b
   const Eigen::Array2d wall_stiffness(wall_law.max_stiffness(), wall_law.shear.ks);
 
   for (std::size_t p = begin; p < end; ++p) {
-    // The pair passes added into the accumulators already; empty them for the next step.
-    Vec force = accumulated_force[p];
-    Spin torque = accumulated_torque[p];
-    Eigen::Array2d k = static_cast<double>(pair_contacts[p]) * pair_stiffness;
-    accumulated_force[p].setZero();
-    accumulated_torque[p] = D::zero_spin();
-    pair_contacts[p] = 0;
+    // The pair passes added into the sums already; empty them for the next step.
+    Vec force = sums[p].force;
+    Spin torque = sums[p].torque;
+    Eigen::Array2d k = static_cast<double>(sums[p].contacts) * pair_stiffness;
+    sums[p] = PairSums{};
     for (std::int32_t a = wall_start[p]; a < wall_start[p + 1]; ++a) {
       WallContact<dim>& c = wall_contacts[a];
       const Wall<dim>& wall = walls_[static_cast<std::size_t>(c.wall)];
@@ -505,7 +565,7 @@ void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, b
       s.overlap = overlap;
       s.normal = n;
       s.relative_velocity = v[p] + D::spin_cross(w[p], b * n) - wall.velocity;
-      s.effective_mass = mass[p];
+      s.root_effective_mass = std::sqrt(mass[p]);
       s.effective_radius = radius[p];
       s.dt = dt;
       s.shear_force = c.shear;
@@ -544,20 +604,16 @@ void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, b
     // Not "> limit": a NaN position must count as moved far (a wrapped one does too).
     moved_far |= !((x[p] - x_build[p]).squaredNorm() <= half_skin2);
 
-    // Critical step of this particle with its current contacts, squared.
+    // 1 / (critical step)^2 of this particle with its current contacts.
     if (k[0] > 0.0) {
-      double ratio = mass[p] / k[0];
-      if (k[1] > 0.0) {
-        const double r = radius[p];
-        ratio = std::min(ratio, inertia[p] / (k[1] * r * r));
-      }
-      if (ratio < m.min_contact_ratio) {  // ties: the lowest index, as the particles are visited in order
-        m.min_contact_ratio = ratio;
+      const double rate = contact_rate(k, inverse_mass_[p], inverse_inertia_[p], radius[p]);
+      if (rate > m.max_contact_rate) {  // ties: the lowest index, as the particles are visited in order
+        m.max_contact_rate = rate;
         m.critical_particle = static_cast<std::int32_t>(p);
       }
-      m.min_ratio = std::min(m.min_ratio, ratio);
+      m.max_rate = std::max(m.max_rate, rate);
     } else {
-      m.min_ratio = std::min(m.min_ratio, free_step_ratio_[p]);
+      m.max_rate = std::max(m.max_rate, free_step_rate_[p]);
     }
   }
   measures = m;
@@ -607,9 +663,9 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
     for (std::size_t t = 0; t < share_measures_.size(); ++t) {  // in share order: ties go to the lowest index
       const StepMeasures& local = share_measures_[t];
       moved_far = moved_far || share_moved_[t] != 0;
-      m.min_ratio = std::min(m.min_ratio, local.min_ratio);
-      if (local.min_contact_ratio < m.min_contact_ratio) {
-        m.min_contact_ratio = local.min_contact_ratio;
+      m.max_rate = std::max(m.max_rate, local.max_rate);
+      if (local.max_contact_rate > m.max_contact_rate) {
+        m.max_contact_rate = local.max_contact_rate;
         m.critical_particle = local.critical_particle;
       }
     }
@@ -697,7 +753,7 @@ void Simulation<dim>::step() {
 
   const long this_cycle = cycle_;
   if (!after_fixed_phase && m.critical_particle >= 0) {
-    const double critical = std::sqrt(m.min_contact_ratio);
+    const double critical = std::sqrt(1.0 / m.max_contact_rate);
     if (dt_ > critical) {
       throw std::runtime_error(fmt::format(
           "at cycle {} the fixed time step {:g} s exceeds the critical step {:g} s of particle {} with its current "
@@ -723,7 +779,7 @@ void Simulation<dim>::step() {
   if (cycle_ < settings_.time_step.fixed_cycles) {
     dt_ = settings_.time_step.fixed;
   } else {
-    dt_ = settings_.time_step.safety * std::sqrt(m.min_ratio);
+    dt_ = settings_.time_step.safety * std::sqrt(1.0 / m.max_rate);
   }
   if (moved_far_ || appeared_or_vanished) rebuild_due_ = true;
 
@@ -898,7 +954,7 @@ template <int dim>
 double Simulation<dim>::critical_time_step() const {
   // Geometry only: which pairs and walls touch now, and their stiffness sums.
   // hertz_mindlin laws add none (max_stiffness() = ks = 0): every particle
-  // counts with its Rayleigh step (free_step_ratio_).
+  // counts with its Rayleigh step (free_step_rate_).
   std::vector<Eigen::Array2d> k(particles_.size(), Eigen::Array2d::Zero());
   const auto& x = particles_.position;
   const auto& radius = particles_.radius;
@@ -914,16 +970,12 @@ double Simulation<dim>::critical_time_step() const {
     const auto near = wall_proximity(walls_[static_cast<std::size_t>(c.wall)], walls_, x[c.particle]);
     if (near.found && near.distance < radius[c.particle]) k[c.particle] += wall_k;
   }
-  double min_ratio = std::numeric_limits<double>::infinity();
+  double max_rate = 0.0;
   for (std::size_t p = 0; p < particles_.size(); ++p) {
-    double ratio = free_step_ratio_[p];
-    if (k[p][0] > 0.0) {
-      ratio = particles_.mass[p] / k[p][0];
-      if (k[p][1] > 0.0) ratio = std::min(ratio, particles_.inertia[p] / (k[p][1] * radius[p] * radius[p]));
-    }
-    min_ratio = std::min(min_ratio, ratio);
+    max_rate = std::max(max_rate, k[p][0] > 0.0 ? contact_rate(k[p], inverse_mass_[p], inverse_inertia_[p], radius[p])
+                                                : free_step_rate_[p]);
   }
-  return std::sqrt(min_ratio);
+  return std::sqrt(1.0 / max_rate);
 }
 
 template <int dim>

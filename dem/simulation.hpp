@@ -127,8 +127,10 @@ class Simulation {
   void rebuild_neighbours();
   void build_gather_index();
   struct StepMeasures {
-    double min_ratio = std::numeric_limits<double>::infinity();  // smallest (critical step)^2, all particles
-    double min_contact_ratio = std::numeric_limits<double>::infinity();  // particles with contacts only
+    // The largest 1 / (critical step)^2 (contact_rate): of all particles, and
+    // of the particles with contacts only.
+    double max_rate = 0.0;
+    double max_contact_rate = 0.0;
     std::int32_t critical_particle = -1;
     double unbalanced_sum = 0.0;
   };
@@ -153,12 +155,19 @@ class Simulation {
 
   // Per-particle constants derived from the particles.
   std::vector<double> inverse_mass_, inverse_inertia_;
-  std::vector<double> free_step_ratio_;  // min(m / k, I / (k_s R^2)) with one stiffest contact
+  std::vector<double> free_step_rate_;  // contact_rate with one stiffest contact (hertz_mindlin: 1 / Rayleigh step^2)
+  // 1 / (critical step)^2 of a particle under the normal and shear stiffness
+  // sums k: max(k_n / m, k_s R^2 / I). Products, not the ratios m / k_n and
+  // I / (k_s R^2): the step takes it for every particle, every cycle.
+  static double contact_rate(const Eigen::Array2d& k, double inverse_mass, double inverse_inertia, double radius) {
+    return std::max(k[0] * inverse_mass, k[1] * radius * radius * inverse_inertia);
+  }
   double mean_mgr_ = 0.0;
 
   // Neighbour lists and contact histories.
   NeighbourList<dim> neighbour_list_;
   std::vector<PairContact<dim>> pairs_;
+  std::vector<double> pair_root_mass_;  // sqrt(m*) of each entry of pairs_
   std::vector<WallContact<dim>> wall_contacts_;
   std::vector<WallContact<dim>> old_wall_contacts_;
   struct EdgeCandidate {
@@ -198,10 +207,17 @@ class Simulation {
   std::vector<double> scratch_double_;  // also for spins in 2D
   std::vector<std::int64_t> scratch_id_;
   std::vector<double> unbalanced_;  // |F_unbalanced| per particle, on measuring cycles
-  // Per particle: its touching pairs, counted with the forces in particles_.force and
-  // particles_.torque (the stiffness sums for the critical step are this count times
-  // the law's, plus the walls').
-  std::vector<std::int32_t> pair_contacts_;
+  // Per particle, what the pair passes add up and the integrator empties: the
+  // contact force and torque, and the touching pairs (the stiffness sums for
+  // the critical step are this count times the law's, plus the walls'). One
+  // record of a cache line (half of one in 2D): the pair loop adds into
+  // particles j that lie scattered in memory, one line each.
+  struct alignas(dim == 3 ? 64 : 32) PairSums {
+    Vec force = Vec::Zero();
+    Spin torque = Dimension<dim>::zero_spin();
+    std::int32_t contacts = 0;
+  };
+  std::vector<PairSums> pair_sums_;
 
   double time_ = 0.0;
   long cycle_ = 0;

@@ -19,7 +19,7 @@ ContactLaw linear(double kn, double ks, double mu, double zeta = 0.0) {
 }
 
 ContactState<2> state(double overlap, Vec2 normal, Vec2 velocity, Vec2 shear = Vec2::Zero()) {
-  return {overlap, normal, velocity, 1.0, 1e-5, shear};
+  return {overlap, normal, velocity, 1.0, 1e-5, shear};  // m* = 1 kg: sqrt(m*) = 1
 }
 
 TEST(ContactLaw, NormalForceIsStiffnessTimesOverlap) {

@@ -139,7 +139,7 @@ TEST(HertzMindlin, EffectiveModuliAndRayleighStepOfSteel) {
 TEST(HertzMindlin, ForceStiffnessAndDashpotsAtAKnownOverlap) {
   auto s = hertz_settings<3>(0.5, 0.5, 1e-7);
   const double delta = 1e-5, r_star = 0.0025, m_star = 2e-3;
-  ContactState<3> state{delta, Vec3::UnitX(), Vec3::Zero(), m_star, 1e-7, Vec3::Zero(), r_star};
+  ContactState<3> state{delta, Vec3::UnitX(), Vec3::Zero(), std::sqrt(m_star), 1e-7, Vec3::Zero(), r_star};
   // Elastic: F_n = 4/3 E* sqrt(R*) delta^(3/2), to round-off.
   s.particle_law.dashpot.damping_ratio = 0.0;
   const double fn = 4.0 / 3.0 * e_star * std::sqrt(r_star) * std::pow(delta, 1.5);
@@ -160,7 +160,7 @@ TEST(HertzMindlin, ForceStiffnessAndDashpotsAtAKnownOverlap) {
   const double a = std::sqrt(r_star * delta);
   const double gamma_n = -2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(2.0 * e_star * a * m_star);
   const double gamma_t = -2.0 * std::sqrt(5.0 / 6.0) * beta * std::sqrt(8.0 * g_star * a * m_star);
-  state = {delta, Vec3::UnitX(), Vec3(0.01, 1e-3, 0.0), m_star, 1e-7, Vec3::Zero(), r_star};
+  state = {delta, Vec3::UnitX(), Vec3(0.01, 1e-3, 0.0), std::sqrt(m_star), 1e-7, Vec3::Zero(), r_star};
   out = evaluate(s.particle_law, state);
   EXPECT_NEAR(out.normal_force, fn + gamma_n * 0.01, 1e-12 * fn);
   EXPECT_NEAR(out.shear_force.y(), -kt * 1e-10 - gamma_t * 1e-3, 1e-12 * gamma_t * 1e-3);
