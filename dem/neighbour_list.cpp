@@ -9,9 +9,10 @@ namespace diefill::dem {
 
 template <int dim>
 void NeighbourList<dim>::rebuild(const std::vector<Vec>& position, const std::vector<double>& radius,
-                                 double skin, std::vector<PairContact<dim>>& pairs, double period_z) {
+                                 double skin, std::vector<PairContact<dim>>& pairs, double period_z, int threads) {
   old_pairs_.swap(pairs);
   pairs.clear();
+  threads = std::max(threads, 1);
   const auto n = static_cast<std::int32_t>(position.size());
   if (n == 0) return;
 
@@ -68,81 +69,103 @@ void NeighbourList<dim>::rebuild(const std::vector<Vec>& position, const std::ve
   }
   for (std::int64_t c = 0; c < total; ++c) cell_start_[c + 1] += cell_start_[c];
   cell_particle_.resize(static_cast<std::size_t>(n));
-  {
-    std::vector<std::int32_t>& fill = candidates_;  // reused as a cursor array
-    fill.assign(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::int32_t p = 0; p < n; ++p) cell_particle_[fill[particle_cell_[p]]++] = p;
-  }
+  fill_.assign(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::int32_t p = 0; p < n; ++p) cell_particle_[fill_[particle_cell_[p]]++] = p;
 
-  // First every i's partners j > i (candidates_, from candidate_start_[i]),
-  // then the list itself at its exact size: the pair buffers never hold more
-  // than about the largest list seen (a doubling vector would hold up to twice).
-  candidates_.clear();
-  candidate_start_.resize(static_cast<std::size_t>(n) + 1);
-  for (std::int32_t i = 0; i < n; ++i) {
-    candidate_start_[static_cast<std::size_t>(i)] = candidates_.size();
-    const auto ci = cell_coords(position[i]);
-    // Visit the 3^dim cells around i's cell.
-    std::array<std::int64_t, dim> offset;
-    offset.fill(-1);
-    while (true) {
-      std::array<std::int64_t, dim> c;
-      bool inside = true;
-      for (int d = 0; d < dim; ++d) {
-        c[d] = ci[d] + offset[d];
-        inside = inside && c[d] >= 0 && c[d] < cells[d];
-      }
-      if (periodic) {
-        // Wrap z; with fewer than 3 cells across the period the offsets -1 and
-        // +1 reach the same cell (or i's own), which must be visited once.
-        c[z] = (ci[z] + offset[z] + cells[z]) % cells[z];
-        inside = true;
-        for (int d = 0; d < z; ++d) inside = inside && c[d] >= 0 && c[d] < cells[d];
-        if (cells[z] == 1) inside = inside && offset[z] == 0;
-        if (cells[z] == 2) inside = inside && offset[z] != -1;
-      }
-      if (inside) {
-        const std::int64_t f = flat(c);
-        for (std::int32_t k = cell_start_[f]; k < cell_start_[f + 1]; ++k) {
-          const std::int32_t j = cell_particle_[k];
-          if (j <= i) continue;
-          const double reach = radius[i] + radius[j] + skin;
-          Vec d = position[j] - position[i];
-          if (periodic) d[z] = nearest_image_z(d[z], period_z);
-          if (d.squaredNorm() < reach * reach) candidates_.push_back(j);
+  // Every i's partners j > i, sorted, for the i of one block.
+  const auto find_candidates = [&](Block& block, std::int32_t first_i, std::int32_t last_i) {
+    block.candidates.clear();
+    block.start.resize(static_cast<std::size_t>(last_i - first_i) + 1);
+    for (std::int32_t i = first_i; i < last_i; ++i) {
+      block.start[static_cast<std::size_t>(i - first_i)] = block.candidates.size();
+      const auto ci = cell_coords(position[i]);
+      // Visit the 3^dim cells around i's cell.
+      std::array<std::int64_t, dim> offset;
+      offset.fill(-1);
+      while (true) {
+        std::array<std::int64_t, dim> c;
+        bool inside = true;
+        for (int d = 0; d < dim; ++d) {
+          c[d] = ci[d] + offset[d];
+          inside = inside && c[d] >= 0 && c[d] < cells[d];
         }
+        if (periodic) {
+          // Wrap z; with fewer than 3 cells across the period the offsets -1 and
+          // +1 reach the same cell (or i's own), which must be visited once.
+          c[z] = (ci[z] + offset[z] + cells[z]) % cells[z];
+          inside = true;
+          for (int d = 0; d < z; ++d) inside = inside && c[d] >= 0 && c[d] < cells[d];
+          if (cells[z] == 1) inside = inside && offset[z] == 0;
+          if (cells[z] == 2) inside = inside && offset[z] != -1;
+        }
+        if (inside) {
+          const std::int64_t f = flat(c);
+          for (std::int32_t k = cell_start_[f]; k < cell_start_[f + 1]; ++k) {
+            const std::int32_t j = cell_particle_[k];
+            if (j <= i) continue;
+            const double reach = radius[i] + radius[j] + skin;
+            Vec d = position[j] - position[i];
+            if (periodic) d[z] = nearest_image_z(d[z], period_z);
+            if (d.squaredNorm() < reach * reach) block.candidates.push_back(j);
+          }
+        }
+        int d = 0;
+        while (d < dim && ++offset[d] > 1) offset[d++] = -1;
+        if (d == dim) break;
       }
-      int d = 0;
-      while (d < dim && ++offset[d] > 1) offset[d++] = -1;
-      if (d == dim) break;
+      std::sort(block.candidates.begin() + static_cast<std::ptrdiff_t>(block.start[static_cast<std::size_t>(i - first_i)]),
+                block.candidates.end());
     }
-    std::sort(candidates_.begin() + static_cast<std::ptrdiff_t>(candidate_start_[static_cast<std::size_t>(i)]),
-              candidates_.end());
-  }
-  candidate_start_[static_cast<std::size_t>(n)] = candidates_.size();
-  if (pairs.capacity() < candidates_.size()) pairs.reserve(candidates_.size() + candidates_.size() / 16);
+    block.start.back() = block.candidates.size();
+  };
 
-  std::size_t old_cursor = 0;
-  for (std::int32_t i = 0; i < n; ++i) {
-    const std::size_t first = candidate_start_[static_cast<std::size_t>(i)];
-    const std::size_t last = candidate_start_[static_cast<std::size_t>(i) + 1];
-    for (std::size_t a = first; a < last; ++a) {
-      const std::int32_t j = candidates_[a];
-      PairContact<dim> entry;
-      entry.i = i;
-      entry.j = j;
-      // Both lists are ordered by (i, j): walk the old one alongside.
-      while (old_cursor < old_pairs_.size() &&
-             (old_pairs_[old_cursor].i < i || (old_pairs_[old_cursor].i == i && old_pairs_[old_cursor].j < j))) {
-        ++old_cursor;
+  // The block's entries, with the histories of the old list (both lists are
+  // ordered by (i, j): the old one is walked alongside from i's first entry).
+  const auto fill_pairs = [&](const Block& block, std::int32_t first_i, std::int32_t last_i) {
+    auto old_cursor = static_cast<std::size_t>(
+        std::lower_bound(old_pairs_.begin(), old_pairs_.end(), first_i,
+                         [](const PairContact<dim>& c, std::int32_t i) { return c.i < i; }) -
+        old_pairs_.begin());
+    std::size_t out = block.first_pair;
+    for (std::int32_t i = first_i; i < last_i; ++i) {
+      const std::size_t a_end = block.start[static_cast<std::size_t>(i - first_i) + 1];
+      for (std::size_t a = block.start[static_cast<std::size_t>(i - first_i)]; a < a_end; ++a) {
+        const std::int32_t j = block.candidates[a];
+        PairContact<dim> entry;
+        entry.i = i;
+        entry.j = j;
+        while (old_cursor < old_pairs_.size() &&
+               (old_pairs_[old_cursor].i < i || (old_pairs_[old_cursor].i == i && old_pairs_[old_cursor].j < j))) {
+          ++old_cursor;
+        }
+        if (old_cursor < old_pairs_.size() && old_pairs_[old_cursor].i == i && old_pairs_[old_cursor].j == j) {
+          entry.normal_force = old_pairs_[old_cursor].normal_force;
+          entry.shear = old_pairs_[old_cursor].shear;
+        }
+        pairs[out++] = entry;
       }
-      if (old_cursor < old_pairs_.size() && old_pairs_[old_cursor].i == i && old_pairs_[old_cursor].j == j) {
-        entry.normal_force = old_pairs_[old_cursor].normal_force;
-        entry.shear = old_pairs_[old_cursor].shear;
-      }
-      pairs.push_back(entry);
     }
+  };
+
+  // Blocks of i, one per thread. The list is sized exactly: the pair buffers
+  // never hold more than about the largest list seen (a doubling vector would
+  // hold up to twice).
+  const int block_count = std::max(1, std::min(threads, static_cast<int>(n)));
+  blocks_.resize(static_cast<std::size_t>(block_count));
+  const auto block_first = [&](int b) {
+    return static_cast<std::int32_t>(static_cast<std::int64_t>(n) * b / block_count);
+  };
+#pragma omp parallel for schedule(static) num_threads(block_count) if (block_count > 1)
+  for (int b = 0; b < block_count; ++b) find_candidates(blocks_[static_cast<std::size_t>(b)], block_first(b), block_first(b + 1));
+  std::size_t total_pairs = 0;
+  for (Block& block : blocks_) {
+    block.first_pair = total_pairs;
+    total_pairs += block.candidates.size();
   }
+  if (pairs.capacity() < total_pairs) pairs.reserve(total_pairs + total_pairs / 16);
+  pairs.resize(total_pairs);
+#pragma omp parallel for schedule(static) num_threads(block_count) if (block_count > 1)
+  for (int b = 0; b < block_count; ++b) fill_pairs(blocks_[static_cast<std::size_t>(b)], block_first(b), block_first(b + 1));
 }
 
 template class NeighbourList<2>;

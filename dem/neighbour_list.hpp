@@ -23,15 +23,23 @@ class NeighbourList {
   // buffers have grown to size. With period_z > 0 (3D) space repeats along z
   // with that period: positions must lie in [0, period_z), distances are
   // taken to the nearest image.
+  // With threads > 1 the search runs on that many threads, each over a
+  // contiguous block of i; the list is the same for any thread count.
   void rebuild(const std::vector<Vec>& position, const std::vector<double>& radius, double skin,
-               std::vector<PairContact<dim>>& pairs, double period_z = 0.0);
+               std::vector<PairContact<dim>>& pairs, double period_z = 0.0, int threads = 1);
 
  private:
   std::vector<std::int32_t> cell_start_;     // CSR over cells: first particle of each cell
   std::vector<std::int32_t> cell_particle_;  // particles sorted by cell
   std::vector<std::int32_t> particle_cell_;
-  std::vector<std::int32_t> candidates_;      // every i's partners j > i, i by i
-  std::vector<std::size_t> candidate_start_;  // CSR over i into candidates_
+  std::vector<std::int32_t> fill_;           // counting-sort cursors
+  // Per block of i: every i's partners j > i, i by i, and where each i's start.
+  struct Block {
+    std::vector<std::int32_t> candidates;
+    std::vector<std::size_t> start;  // per i of the block, into candidates
+    std::size_t first_pair = 0;      // where the block's entries begin in the list
+  };
+  std::vector<Block> blocks_;
   std::vector<PairContact<dim>> old_pairs_;
 };
 

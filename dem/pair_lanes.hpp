@@ -32,8 +32,8 @@ struct PairLanes {
   // Inputs, per lane.
   alignas(64) double separation[dim][capacity];  // x_j - x_i (nearest image)
   alignas(64) double velocity[dim][capacity];    // v_i - v_j
-  alignas(64) double weighted_spin[spin_size][capacity];  // r_i w_i + r_j w_j
-  alignas(64) double spin_sum[spin_size][capacity];       // w_i + w_j
+  alignas(64) double spin_i[spin_size][capacity];  // w_i
+  alignas(64) double spin_j[spin_size][capacity];  // w_j
   alignas(64) double shear[dim][capacity];                // the stored shear force on i
   alignas(64) double radius_i[capacity], radius_j[capacity];
   alignas(64) double root_mass[capacity];  // sqrt(m*)
@@ -70,7 +70,7 @@ struct PairLanes {
   void set_apart(std::size_t m) {
     for (int d = 0; d < dim; ++d) separation[d][m] = velocity[d][m] = shear[d][m] = 0.0;
     separation[0][m] = 3.0;
-    for (int d = 0; d < spin_size; ++d) weighted_spin[d][m] = spin_sum[d][m] = 0.0;
+    for (int d = 0; d < spin_size; ++d) spin_i[d][m] = spin_j[d][m] = 0.0;
     radius_i[m] = radius_j[m] = root_mass[m] = 1.0;
   }
 };
@@ -187,10 +187,9 @@ DIEFILL_LANE_KERNEL void evaluate_lanes(PairLanes<dim>& lanes, std::size_t count
     ContactState<dim, V> s;
     s.overlap = overlap;
     s.normal = n;
-    // w_i x (b_i n) + w_j x (b_j n) = (b_i w_i + b_j w_j) x n, with
-    // b_i w_i + b_j w_j = (r_i w_i + r_j w_j) - (overlap / 2) (w_i + w_j).
+    // w_i x (b_i n) + w_j x (b_j n) in one cross product.
     s.relative_velocity =
-        get(lanes.velocity, m) + spin_cross(get_spin(lanes.weighted_spin, m) - half * get_spin(lanes.spin_sum, m), n);
+        get(lanes.velocity, m) + spin_cross(bi * get_spin(lanes.spin_i, m) + bj * get_spin(lanes.spin_j, m), n);
     s.root_effective_mass = lanes.root_mass[m];
     s.effective_radius = hertz ? ri * rj / reach : 0.0;
     s.dt = dt;

@@ -214,7 +214,7 @@ void Simulation<dim>::rebuild_neighbours() {
   const auto& x = particles_.position;
   const auto& radius = particles_.radius;
   const double skin = settings_.skin;
-  neighbour_list_.rebuild(x, radius, skin, pairs_, settings_.period_z);
+  neighbour_list_.rebuild(x, radius, skin, pairs_, settings_.period_z, settings_.threads);
 
   // Wall candidates, ordered by (particle, wall); histories carry over.
   old_wall_contacts_.swap(wall_contacts_);
@@ -277,6 +277,61 @@ void Simulation<dim>::wrap_periodic_positions() {
   }
 }
 
+// Share boundaries for `shares` threads, of equal work rather than of equal
+// particle counts: a share's particles are a region, and regions differ (a
+// free surface, the walls, the bed under a pour). Any boundaries give the same
+// result, bit for bit; they only decide how long one thread waits for the other.
+// The modelled cost of a particle, in units of about 10 instructions: its
+// integration (10), its wall candidates (20 each), its list entries (3 each)
+// and the entries that touched at the last step (13 more each). What the model
+// misses is taken from the clock: each share's time per unit of cost since the
+// last split scales the cost of its particles in this one.
+template <int dim>
+void Simulation<dim>::split_into_shares(std::size_t shares) {
+  const std::size_t n = particles_.size();
+  const auto particle_cost = [&](std::size_t p) {
+    std::int64_t cost = 10 + 20 * static_cast<std::int64_t>(wall_start_[p + 1] - wall_start_[p]);
+    for (auto k = static_cast<std::size_t>(as_i_start_[p]); k < static_cast<std::size_t>(as_i_start_[p + 1]); ++k) {
+      cost += pairs_[k].normal_force >= 0.0 ? 16 : 3;
+    }
+    return static_cast<double>(cost);
+  };
+  share_rate_.assign(shares, 1.0);
+  const bool same_split = share_start_.size() == shares + 1 && static_cast<std::size_t>(share_start_.back()) == n &&
+                          share_elapsed_.size() == shares && share_cost_.size() == shares;
+  if (same_split) {
+    double time = 0.0, cost = 0.0;
+    for (std::size_t t = 0; t < shares; ++t) time += share_elapsed_[t], cost += share_cost_[t];
+    if (time > 1e-3 && cost > 0.0) {  // enough to go by
+      for (std::size_t t = 0; t < shares; ++t) {
+        share_rate_[t] = share_cost_[t] > 0.0 && share_elapsed_[t] > 0.0 ? (share_elapsed_[t] / share_cost_[t]) / (time / cost) : 1.0;
+      }
+    }
+  }
+  // Each particle's modelled cost, and that scaled by its old share's rate.
+  share_rate_of_particle_.resize(n);
+  double total = 0.0;
+  for (std::size_t p = 0, old = 0; p < n; ++p) {
+    while (same_split && old + 1 < shares && p >= static_cast<std::size_t>(share_start_[old + 1])) ++old;
+    share_rate_of_particle_[p] = share_rate_[old];
+    total += particle_cost(p) * share_rate_[old];
+  }
+
+  share_start_.assign(shares + 1, static_cast<std::int32_t>(n));
+  share_start_[0] = 0;
+  share_cost_.assign(shares, 0.0);
+  share_elapsed_.assign(shares, 0.0);
+  double done = 0.0;
+  for (std::size_t p = 0, t = 0; p < n; ++p) {  // t: the share p falls in
+    const double cost = particle_cost(p);
+    done += cost * share_rate_of_particle_[p];
+    share_cost_[t] += cost;
+    while (t + 1 < shares && done * static_cast<double>(shares) >= total * static_cast<double>(t + 1)) {
+      share_start_[++t] = static_cast<std::int32_t>(p + 1);
+    }
+  }
+}
+
 // For every particle: the pairs in which it is i (a range of the (i, j)-ordered
 // list) and its wall contacts (a range of the (particle, wall)-ordered list).
 // For `shares` > 1 threads also the shares (see forces_and_integrate): each
@@ -297,8 +352,7 @@ void Simulation<dim>::build_gather_index() {
 
   const auto shares = static_cast<std::size_t>(share_count_for(settings_.threads));
   share_count_ = static_cast<int>(shares);
-  share_start_.resize(shares + 1);
-  for (std::size_t t = 0; t <= shares; ++t) share_start_[t] = static_cast<std::int32_t>(n * t / shares);
+  split_into_shares(shares);
   cross_pairs_.clear();
   incoming_.clear();
   cross_start_.assign(shares + 1, 0);
@@ -363,9 +417,15 @@ void Simulation<dim>::build_gather_index() {
 // predictor learns), the second runs the contact law over those entries as
 // vector lanes (pair_lanes.hpp), the third adds the forces in list order.
 template <int dim>
-template <bool to_slots>
+template <typename Simulation<dim>::PairPass pass>
 void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, std::size_t particle_end,
                                           std::size_t slot) {
+  constexpr bool to_slots = pass == PairPass::crossing_slots;
+  // Whether a list entry may cross into another share (and must be looked up in the slots).
+  constexpr bool may_cross = pass == PairPass::share_block;
+  const auto crosses = [particle_end](const PairContact<dim>& c) {
+    return may_cross && static_cast<std::size_t>(c.j) >= particle_end;
+  };
   using Lanes = PairLanes<dim>;
   constexpr std::size_t chunk = Lanes::capacity;
   const Vec* x = particles_.position.data();
@@ -392,8 +452,8 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
     const PairContact<dim>& c = pairs[entry[m]];
     const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
     Lanes::put(lanes.velocity, m, v[i] - v[j]);
-    Lanes::put_spin(lanes.weighted_spin, m, radius[i] * w[i] + radius[j] * w[j]);
-    Lanes::put_spin(lanes.spin_sum, m, w[i] + w[j]);
+    Lanes::put_spin(lanes.spin_i, m, w[i]);
+    Lanes::put_spin(lanes.spin_j, m, w[j]);
     Lanes::put(lanes.shear, m, c.shear);
     lanes.radius_i[m] = radius[i];
     lanes.radius_j[m] = radius[j];
@@ -414,18 +474,32 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
     return c.normal_force >= 0.0;
   };
 
+  // Whether entry c (separation d) goes through the law: its bodies touch, or
+  // touched at the last step (the law then opens the contact). The others
+  // are apart and were: nothing changes for them.
+  const auto needs_law = [&](const PairContact<dim>& c, const Vec& d) {
+    const double reach = radius[c.i] + radius[c.j];
+    return (d.squaredNorm() < reach * reach) | (c.normal_force >= 0.0);  // "|": no branch
+  };
+
   if constexpr (to_slots) {  // [begin, end) are slots of crossing pairs
+    std::size_t slot_of[chunk];
     for (std::size_t first = begin; first < end; first += chunk) {
-      const std::size_t count = std::min(end - first, chunk);
-      for (std::size_t m = 0; m < count; ++m) {
-        entry[m] = static_cast<std::size_t>(cross_pairs[first + m]);
-        Lanes::put(lanes.separation, m, separation(pairs[entry[m]]));
-        gather(m);
+      const std::size_t last = std::min(end, first + chunk);
+      std::size_t count = 0;
+      for (std::size_t at = first; at < last; ++at) {
+        entry[count] = static_cast<std::size_t>(cross_pairs[at]);
+        slot_of[count] = at;
+        const PairContact<dim>& c = pairs[entry[count]];
+        const Vec d = separation(c);
+        Lanes::put(lanes.separation, count, d);
+        count += needs_law(c, d);
       }
+      for (std::size_t m = 0; m < count; ++m) gather(m);
       run_law(count);
       for (std::size_t m = 0; m < count; ++m) {
-        if (!store_history(m)) continue;
-        PairResult& r = results[first + m];
+        if (!store_history(m)) continue;  // (the slots of open entries are not read)
+        PairResult& r = results[slot_of[m]];
         r.force = Lanes::get(lanes.force, m);
         r.torque_i = Lanes::get_spin(lanes.torque_i, m);
         r.torque_j = Lanes::get_spin(lanes.torque_j, m);
@@ -454,10 +528,9 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
       const PairContact<dim>& c = pairs[k];
       bool needed = true;  // a crossing pair: its slot is taken at its place in the list
       Vec d = Vec::Constant(0.0);
-      if (static_cast<std::size_t>(c.j) < particle_end) {
+      if (!crosses(c)) {
         d = separation(c);
-        const double reach = radius[c.i] + radius[c.j];
-        needed = (d.squaredNorm() < reach * reach) | (c.normal_force >= 0.0);
+        needed = needs_law(c, d);
       }
       entry[count] = k;
       Lanes::put(lanes.separation, count, d);
@@ -465,7 +538,7 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
     }
     // 2. The law, lane by lane.
     for (std::size_t m = 0; m < count; ++m) {
-      if (static_cast<std::size_t>(pairs[entry[m]].j) >= particle_end) {
+      if (crosses(pairs[entry[m]])) {
         lanes.set_apart(m);
       } else {
         gather(m);
@@ -476,7 +549,7 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
     for (std::size_t m = 0; m < count; ++m) {
       const PairContact<dim>& c = pairs[entry[m]];
       if (c.i != current) switch_to(c.i);
-      if (static_cast<std::size_t>(c.j) >= particle_end) {
+      if (crosses(c)) {
         // A crossing pair, evaluated in the first pass: its i side.
         const PairResult& r = results[slot++];
         if (c.normal_force < 0.0) continue;
@@ -632,32 +705,38 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
   bool moved_far = false;
   const std::size_t n = particles_.size();
   if (threads <= 1) {
-    compute_pair_forces<false>(0, pairs_.size(), n, 0);
+    compute_pair_forces<PairPass::whole_list>(0, pairs_.size(), n, 0);
     gather_and_integrate(0, n, measure, m, moved_far);
   } else {
-    // A share's result does not depend on which thread computes it; several
-    // shares per thread, taken as threads come free, so that a thread the
-    // system holds up delays the step by one share rather than half of it.
+    // One share per thread, always on the same thread (static): a share's
+    // particles and pairs then stay in its core's cache from step to step.
+    // (Shares handed out dynamically moved between cores every step: on the
+    // dense 3D bed, 2 threads ran 1.3x one thread instead of 1.7x.) The
+    // crossing pairs are split evenly by count, not by share: they all
+    // start in the earlier shares.
     const auto shares = static_cast<std::ptrdiff_t>(share_count_);
+    const std::size_t slots = cross_pairs_.size();
     share_measures_.assign(static_cast<std::size_t>(shares), StepMeasures{});
     share_moved_.assign(static_cast<std::size_t>(shares), 0);
 #pragma omp parallel num_threads(threads)
     {
-#pragma omp for schedule(dynamic, 1)
+#pragma omp for schedule(static)
       for (std::ptrdiff_t t = 0; t < shares; ++t) {
-        compute_pair_forces<true>(static_cast<std::size_t>(cross_start_[t]), static_cast<std::size_t>(cross_start_[t + 1]),
-                                  0, 0);
+        const auto part = static_cast<std::size_t>(t), parts = static_cast<std::size_t>(shares);
+        compute_pair_forces<PairPass::crossing_slots>(slots * part / parts, slots * (part + 1) / parts, 0, 0);
       }
       // (implicit barrier: every crossing pair's slot is written)
-#pragma omp for schedule(dynamic, 1)
+#pragma omp for schedule(static)
       for (std::ptrdiff_t t = 0; t < shares; ++t) {
+        const double started = omp_get_wtime();  // (for the next split_into_shares only)
         const auto first = static_cast<std::size_t>(share_start_[t]), last = static_cast<std::size_t>(share_start_[t + 1]);
         gather_incoming(static_cast<std::size_t>(incoming_start_[t]), static_cast<std::size_t>(incoming_start_[t + 1]));
-        compute_pair_forces<false>(static_cast<std::size_t>(as_i_start_[first]), static_cast<std::size_t>(as_i_start_[last]),
+        compute_pair_forces<PairPass::share_block>(static_cast<std::size_t>(as_i_start_[first]), static_cast<std::size_t>(as_i_start_[last]),
                                    last, static_cast<std::size_t>(cross_start_[t]));
         bool moved = false;
         gather_and_integrate(first, last, measure, share_measures_[static_cast<std::size_t>(t)], moved);
         share_moved_[static_cast<std::size_t>(t)] = moved;
+        share_elapsed_[static_cast<std::size_t>(t)] += omp_get_wtime() - started;
       }
     }
     for (std::size_t t = 0; t < share_measures_.size(); ++t) {  // in share order: ties go to the lowest index

@@ -126,6 +126,7 @@ class Simulation {
   void derive_particle_constants();
   void rebuild_neighbours();
   void build_gather_index();
+  void split_into_shares(std::size_t shares);
   struct StepMeasures {
     // The largest 1 / (critical step)^2 (contact_rate): of all particles, and
     // of the particles with contacts only.
@@ -134,7 +135,10 @@ class Simulation {
     std::int32_t critical_particle = -1;
     double unbalanced_sum = 0.0;
   };
-  template <bool to_slots>
+  // The pair passes of a step: with one share, the whole list; with several,
+  // the pairs that cross between shares into slots, then each share's block.
+  enum class PairPass { whole_list, crossing_slots, share_block };
+  template <PairPass pass>
   void compute_pair_forces(std::size_t begin, std::size_t end, std::size_t particle_end, std::size_t slot);
   void gather_incoming(std::size_t first, std::size_t last);
   void gather_and_integrate(std::size_t begin, std::size_t end, bool measure, StepMeasures& m, bool& moved_far);
@@ -192,9 +196,11 @@ class Simulation {
     std::int32_t particle, slot;
   };
   int share_count_ = 0;  // the shares the index below was built for
-  static constexpr int shares_per_thread = 4;
-  static int share_count_for(int threads) { return threads > 1 ? threads * shares_per_thread : 1; }
+  static int share_count_for(int threads) { return std::max(threads, 1); }  // one share per thread
   std::vector<std::int32_t> share_start_, cross_start_, incoming_start_, cross_pairs_;
+  // For split_into_shares: each share's modelled cost and the seconds it took
+  // since the split, and the time per unit of cost taken from them.
+  std::vector<double> share_cost_, share_elapsed_, share_rate_, share_rate_of_particle_;
   std::vector<Incoming> incoming_;
   std::vector<PairResult> pair_results_;  // one per crossing pair
   std::vector<StepMeasures> share_measures_;

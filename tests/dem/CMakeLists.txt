@@ -18,6 +18,7 @@ add_executable(dem_tests
   spatial_sort_test.cpp
   hertz_mindlin_test.cpp
   wall_motion_test.cpp
+  pair_loop_test.cpp
 )
 target_link_libraries(dem_tests PRIVATE diefill::dem diefill::dem_io fmt::fmt GTest::gtest_main diefill_warnings)
 target_compile_definitions(dem_tests PRIVATE
