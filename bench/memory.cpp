@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
     const auto size = static_cast<std::size_t>(n);
     particles.position.reserve(size), particles.velocity.reserve(size), particles.spin.reserve(size);
     particles.radius.reserve(size), particles.mass.reserve(size), particles.inertia.reserve(size);
-    particles.id.reserve(size), particles.force.reserve(size), particles.torque.reserve(size);
+    particles.id.reserve(size);
   }
   // Fill layer by layer from the floor (y), so a partial top layer is the free surface.
   for (long j = 0; j < cells && static_cast<long>(particles.size()) < n; ++j) {

@@ -129,8 +129,6 @@ void read_particles(const io::Hdf5File& f, const fs::path& chosen, dem::Particle
     p.radius.push_back(radius[i]);
     p.mass.push_back(mass[i]);
     p.inertia.push_back(dem::Dimension<dim>::inertia(mass[i], radius[i]));
-    p.force.push_back(Vec::Zero());
-    p.torque.push_back(dem::Dimension<dim>::zero_spin());
   }
 }
 

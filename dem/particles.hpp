@@ -23,9 +23,8 @@ struct Particles {
   std::vector<double> mass;
   std::vector<double> inertia;
   std::vector<std::int64_t> id;
-  // Accumulators, filled by the contact pass and emptied by the integrator.
-  std::vector<Vec> force;
-  std::vector<Spin> torque;
+  // (The contact forces and torques are summed inside the solver, in
+  // Simulation's per-particle PairSums: they are not part of the state.)
 
   std::size_t size() const { return position.size(); }
 
@@ -40,8 +39,6 @@ struct Particles {
     radius.push_back(r);
     mass.push_back(m);
     inertia.push_back(Dimension<dim>::inertia(m, r));
-    force.push_back(Vec::Zero());
-    torque.push_back(Dimension<dim>::zero_spin());
   }
 
   bool operator==(const Particles&) const = default;

@@ -148,7 +148,7 @@ void Simulation<dim>::validate() const {
   const std::size_t n = particles_.size();
   const auto& p = particles_;
   if (p.velocity.size() != n || p.spin.size() != n || p.radius.size() != n || p.mass.size() != n ||
-      p.inertia.size() != n || p.id.size() != n || p.force.size() != n || p.torque.size() != n) {
+      p.inertia.size() != n || p.id.size() != n) {
     throw std::runtime_error("particle arrays differ in length.");
   }
   if (n > static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max())) {
@@ -280,52 +280,30 @@ void Simulation<dim>::wrap_periodic_positions() {
 // Share boundaries for `shares` threads, of equal work rather than of equal
 // particle counts: a share's particles are a region, and regions differ (a
 // free surface, the walls, the bed under a pour). Any boundaries give the same
-// result, bit for bit; they only decide how long one thread waits for the other.
-// The modelled cost of a particle, in units of about 10 instructions: its
-// integration (10), its wall candidates (20 each), its list entries (3 each)
-// and the entries that touched at the last step (13 more each). What the model
-// misses is taken from the clock: each share's time per unit of cost since the
-// last split scales the cost of its particles in this one.
+// result, bit for bit; they only decide how long one thread waits for the
+// other. The modelled cost of a particle, in units of about 10 instructions:
+// its integration (10), its wall candidates (20 each), its list entries (3
+// each) and the entries that touched at the last step (13 more each). (Taking
+// each share's measured time into the next cut was tried: on a machine shared
+// with other work the clock misleads it, and the 2-thread runs got slower.)
 template <int dim>
 void Simulation<dim>::split_into_shares(std::size_t shares) {
   const std::size_t n = particles_.size();
-  const auto particle_cost = [&](std::size_t p) {
+  particle_cost_.resize(n);
+  double total = 0.0;
+  for (std::size_t p = 0; p < n; ++p) {
     std::int64_t cost = 10 + 20 * static_cast<std::int64_t>(wall_start_[p + 1] - wall_start_[p]);
     for (auto k = static_cast<std::size_t>(as_i_start_[p]); k < static_cast<std::size_t>(as_i_start_[p + 1]); ++k) {
       cost += pairs_[k].normal_force >= 0.0 ? 16 : 3;
     }
-    return static_cast<double>(cost);
-  };
-  share_rate_.assign(shares, 1.0);
-  const bool same_split = share_start_.size() == shares + 1 && static_cast<std::size_t>(share_start_.back()) == n &&
-                          share_elapsed_.size() == shares && share_cost_.size() == shares;
-  if (same_split) {
-    double time = 0.0, cost = 0.0;
-    for (std::size_t t = 0; t < shares; ++t) time += share_elapsed_[t], cost += share_cost_[t];
-    if (time > 1e-3 && cost > 0.0) {  // enough to go by
-      for (std::size_t t = 0; t < shares; ++t) {
-        share_rate_[t] = share_cost_[t] > 0.0 && share_elapsed_[t] > 0.0 ? (share_elapsed_[t] / share_cost_[t]) / (time / cost) : 1.0;
-      }
-    }
+    particle_cost_[p] = static_cast<double>(cost);
+    total += particle_cost_[p];
   }
-  // Each particle's modelled cost, and that scaled by its old share's rate.
-  share_rate_of_particle_.resize(n);
-  double total = 0.0;
-  for (std::size_t p = 0, old = 0; p < n; ++p) {
-    while (same_split && old + 1 < shares && p >= static_cast<std::size_t>(share_start_[old + 1])) ++old;
-    share_rate_of_particle_[p] = share_rate_[old];
-    total += particle_cost(p) * share_rate_[old];
-  }
-
   share_start_.assign(shares + 1, static_cast<std::int32_t>(n));
   share_start_[0] = 0;
-  share_cost_.assign(shares, 0.0);
-  share_elapsed_.assign(shares, 0.0);
   double done = 0.0;
   for (std::size_t p = 0, t = 0; p < n; ++p) {  // t: the share p falls in
-    const double cost = particle_cost(p);
-    done += cost * share_rate_of_particle_[p];
-    share_cost_[t] += cost;
+    done += particle_cost_[p];
     while (t + 1 < shares && done * static_cast<double>(shares) >= total * static_cast<double>(t + 1)) {
       share_start_[++t] = static_cast<std::int32_t>(p + 1);
     }
@@ -728,7 +706,6 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
       // (implicit barrier: every crossing pair's slot is written)
 #pragma omp for schedule(static)
       for (std::ptrdiff_t t = 0; t < shares; ++t) {
-        const double started = omp_get_wtime();  // (for the next split_into_shares only)
         const auto first = static_cast<std::size_t>(share_start_[t]), last = static_cast<std::size_t>(share_start_[t + 1]);
         gather_incoming(static_cast<std::size_t>(incoming_start_[t]), static_cast<std::size_t>(incoming_start_[t + 1]));
         compute_pair_forces<PairPass::share_block>(static_cast<std::size_t>(as_i_start_[first]), static_cast<std::size_t>(as_i_start_[last]),
@@ -736,7 +713,6 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
         bool moved = false;
         gather_and_integrate(first, last, measure, share_measures_[static_cast<std::size_t>(t)], moved);
         share_moved_[static_cast<std::size_t>(t)] = moved;
-        share_elapsed_[static_cast<std::size_t>(t)] += omp_get_wtime() - started;
       }
     }
     for (std::size_t t = 0; t < share_measures_.size(); ++t) {  // in share order: ties go to the lowest index
@@ -777,13 +753,10 @@ void Simulation<dim>::sort_particles() {
   Particles<dim>& p = particles_;
   Sort::permute(p.position, order, scratch_vec_);
   Sort::permute(p.velocity, order, scratch_vec_);
-  Sort::permute(p.force, order, scratch_vec_);
   if constexpr (dim == 3) {  // a spin is a vector
     Sort::permute(p.spin, order, scratch_vec_);
-    Sort::permute(p.torque, order, scratch_vec_);
   } else {
     Sort::permute(p.spin, order, scratch_double_);
-    Sort::permute(p.torque, order, scratch_double_);
   }
   Sort::permute(p.radius, order, scratch_double_);
   Sort::permute(p.mass, order, scratch_double_);

@@ -198,9 +198,7 @@ class Simulation {
   int share_count_ = 0;  // the shares the index below was built for
   static int share_count_for(int threads) { return std::max(threads, 1); }  // one share per thread
   std::vector<std::int32_t> share_start_, cross_start_, incoming_start_, cross_pairs_;
-  // For split_into_shares: each share's modelled cost and the seconds it took
-  // since the split, and the time per unit of cost taken from them.
-  std::vector<double> share_cost_, share_elapsed_, share_rate_, share_rate_of_particle_;
+  std::vector<double> particle_cost_;  // split_into_shares' scratch
   std::vector<Incoming> incoming_;
   std::vector<PairResult> pair_results_;  // one per crossing pair
   std::vector<StepMeasures> share_measures_;

@@ -145,8 +145,6 @@ void write_checkpoint(const std::filesystem::path& dem_dir, const Checkpoint<dim
     f.write("particles/radius", p.radius);
     f.write("particles/mass", p.mass);
     f.write("particles/inertia", p.inertia);
-    f.write("particles/force", flatten(p.force), {n, d});
-    f.write("particles/torque", flatten(p.torque), spin_shape);
 
     std::vector<int64_t> pair_ids, wall_ids;
     std::vector<double> pair_fn, pair_shear, wall_fn, wall_shear;
@@ -219,8 +217,6 @@ Checkpoint<dim> read_checkpoint(const std::filesystem::path& dem_dir) {
   p.radius = f.read_doubles("particles/radius");
   p.mass = f.read_doubles("particles/mass");
   p.inertia = f.read_doubles("particles/inertia");
-  p.force = unflatten<Vec>(f.read_doubles("particles/force"), "particles/force");
-  p.torque = unflatten<Spin>(f.read_doubles("particles/torque"), "particles/torque");
 
   const auto pair_ids = f.read_integers("pairs/ids");
   const auto pair_fn = f.read_doubles("pairs/normal_force");
