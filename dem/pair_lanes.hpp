@@ -43,22 +43,28 @@ struct PairLanes {
   alignas(64) double force[dim][capacity];          // on i (j gets minus it)
   alignas(64) double torque_i[spin_size][capacity], torque_j[spin_size][capacity];
 
-  static Vec get(const double (&a)[dim][capacity], std::size_t m) {
-    Vec out;
+  // Lane m of a vector (V: Eigen's or the lane loop's LaneVec) or spin array.
+  template <typename V = Vec>
+  static V get(const double (&a)[dim][capacity], std::size_t m) {
+    V out;
     for (int d = 0; d < dim; ++d) out[d] = a[d][m];
     return out;
   }
   static void put(double (&a)[dim][capacity], std::size_t m, const Vec& value) {
     for (int d = 0; d < dim; ++d) a[d][m] = value[d];
   }
-  static Spin get_spin(const double (&a)[spin_size][capacity], std::size_t m) {
+  template <typename S = Spin>
+  static S get_spin(const double (&a)[spin_size][capacity], std::size_t m) {
     if constexpr (dim == 3) {
-      return Spin(a[0][m], a[1][m], a[2][m]);
+      S out;
+      for (int d = 0; d < 3; ++d) out[d] = a[d][m];
+      return out;
     } else {
       return a[0][m];
     }
   }
-  static void put_spin(double (&a)[spin_size][capacity], std::size_t m, const Spin& value) {
+  template <typename S = Spin>
+  static void put_spin(double (&a)[spin_size][capacity], std::size_t m, const S& value) {
     if constexpr (dim == 3) {
       for (int d = 0; d < 3; ++d) a[d][m] = value[d];
     } else {
@@ -89,6 +95,7 @@ struct LaneVec {
     return out;
   }
   double operator[](int d) const { return c[d]; }
+  double& operator[](int d) { return c[d]; }
   double dot(const LaneVec& o) const {
     double sum = c[0] * o.c[0];
     for (int d = 1; d < dim; ++d) sum += c[d] * o.c[d];
@@ -132,25 +139,10 @@ DIEFILL_LANE_KERNEL void evaluate_lanes(PairLanes<dim>& lanes, std::size_t count
                                      double dt) {
   using V = LaneVec<dim>;
   using Spin = std::conditional_t<dim == 3, LaneVec<3>, double>;
-  const auto get = [&](const double (&a)[dim][PairLanes<dim>::capacity], std::size_t m) {
-    V out;
-    for (int d = 0; d < dim; ++d) out.c[d] = a[d][m];
-    return out;
-  };
-  const auto get_spin = [&](const double (&a)[PairLanes<dim>::spin_size][PairLanes<dim>::capacity], std::size_t m) {
-    if constexpr (dim == 3) {
-      return Spin{{a[0][m], a[1][m], a[2][m]}};
-    } else {
-      return a[0][m];
-    }
-  };
-  const auto put_spin = [&](double (&a)[PairLanes<dim>::spin_size][PairLanes<dim>::capacity], std::size_t m,
-                            const Spin& value) {
-    if constexpr (dim == 3) {
-      for (int d = 0; d < 3; ++d) a[d][m] = value.c[d];
-    } else {
-      a[0][m] = value;
-    }
+  using L = PairLanes<dim>;
+  const auto get = [](const double (&a)[dim][L::capacity], std::size_t m) { return L::template get<V>(a, m); };
+  const auto get_spin = [](const double (&a)[L::spin_size][L::capacity], std::size_t m) {
+    return L::template get_spin<Spin>(a, m);
   };
   // omega x r and r x f, as Dimension<dim>::spin_cross and ::moment.
   const auto spin_cross = [](const Spin& omega, const V& r) {
@@ -202,8 +194,8 @@ DIEFILL_LANE_KERNEL void evaluate_lanes(PairLanes<dim>& lanes, std::size_t count
       lanes.shear_history[k][m] = touching ? out.shear_history.c[k] : 0.0;
       lanes.force[k][m] = f.c[k];
     }
-    put_spin(lanes.torque_i, m, bi * turn);
-    put_spin(lanes.torque_j, m, bj * turn);
+    L::put_spin(lanes.torque_i, m, bi * turn);
+    L::put_spin(lanes.torque_j, m, bj * turn);
   }
 }
 

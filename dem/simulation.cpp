@@ -215,6 +215,12 @@ void Simulation<dim>::rebuild_neighbours() {
   const auto& radius = particles_.radius;
   const double skin = settings_.skin;
   neighbour_list_.rebuild(x, radius, skin, pairs_, settings_.period_z, settings_.threads);
+  // sqrt(m*) of every entry, for the dashpots (see ContactState).
+  pair_root_mass_.resize(pairs_.size());
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const auto i = static_cast<std::size_t>(pairs_[k].i), j = static_cast<std::size_t>(pairs_[k].j);
+    pair_root_mass_[k] = std::sqrt(1.0 / (inverse_mass_[i] + inverse_mass_[j]));
+  }
 
   // Wall candidates, ordered by (particle, wall); histories carry over.
   old_wall_contacts_.swap(wall_contacts_);
@@ -357,13 +363,6 @@ void Simulation<dim>::build_gather_index() {
               [](const Incoming& a, const Incoming& b) { return a.particle < b.particle || (a.particle == b.particle && a.slot < b.slot); });
   }
   pair_results_.resize(cross_pairs_.size());
-
-  // sqrt(m*) of every entry, for the dashpots (see ContactState).
-  pair_root_mass_.resize(pairs_.size());
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
-    const auto i = static_cast<std::size_t>(pairs_[k].i), j = static_cast<std::size_t>(pairs_[k].j);
-    pair_root_mass_[k] = std::sqrt(1.0 / (inverse_mass_[i] + inverse_mass_[j]));
-  }
 }
 
 // ---------------------------------------------------------------------------

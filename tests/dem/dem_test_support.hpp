@@ -12,10 +12,11 @@ namespace diefill::dem::test {
 using Vec2 = Dimension<2>::Vec;
 
 // Linear contacts of stiffness k everywhere, friction mu, no damping, no
-// gravity, a fixed step dt for the whole run, no end criterion.
-inline SimulationSettings<2> plain_settings(double k, double mu, double dt) {
-  SimulationSettings<2> s;
-  s.gravity = Vec2::Zero();
+// gravity, a fixed step dt for the whole run, no end criterion (2D or 3D).
+template <int dim = 2>
+SimulationSettings<dim> plain_settings(double k, double mu, double dt) {
+  SimulationSettings<dim> s;
+  s.gravity = Dimension<dim>::Vec::Zero();
   s.particle_law.normal.kn = k;
   s.particle_law.shear = {k, mu};
   s.wall_law = s.particle_law;

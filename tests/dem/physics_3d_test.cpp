@@ -22,17 +22,7 @@ using Vec3 = Dimension<3>::Vec;
 // A 5 mm steel sphere on k = 1e8 N/m: critical step sqrt(2/5 m / k_s) = 4e-6 s.
 constexpr double r = 0.005, g = 9.81, dt = 1e-6, k = 1e8, rho = 7800.0;
 
-SimulationSettings<3> plain_settings_3d(double mu) {
-  SimulationSettings<3> s;
-  s.gravity = Vec3::Zero();
-  s.particle_law.normal.kn = k;
-  s.particle_law.shear = {k, mu};
-  s.wall_law = s.particle_law;
-  s.skin = 0.001;
-  s.time_step = {dt, 1L << 40, 0.8};
-  s.end.equilibrium = false;
-  return s;
-}
+SimulationSettings<3> plain_settings_3d(double mu) { return test::plain_settings<3>(k, mu, dt); }
 
 std::vector<Wall<3>> floor_plane() {
   Wall<3> floor;

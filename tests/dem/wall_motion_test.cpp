@@ -61,14 +61,8 @@ std::vector<Wall<3>> moving_floor<3>() {
 
 template <int dim>
 SimulationSettings<dim> settings(double k, double mu, double dt) {
-  SimulationSettings<dim> s;
+  SimulationSettings<dim> s = plain_settings<dim>(k, mu, dt);
   s.gravity = Dimension<dim>::Vec::UnitY() * -kG;
-  s.particle_law.normal.kn = k;
-  s.particle_law.shear = {k, mu};
-  s.wall_law = s.particle_law;
-  s.skin = 0.001;
-  s.time_step = {dt, 1L << 40, 0.8};
-  s.end.equilibrium = false;
   return s;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "geometry/study_file.hpp"
+#include "study_test_support.hpp"
 
 namespace diefill {
 namespace {
@@ -43,26 +44,8 @@ end = { time = 1.0 }
 cell_size = 0.01
 )";
 
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "test text lacks: " << from;
-  return text.replace(at, from.size(), to);
-}
-
-// Expects parsing to fail with a message containing every one of `parts`.
-void expect_error(const std::string& text, std::initializer_list<std::string> parts,
-                  const std::vector<Override>& overrides = {}) {
-  try {
-    parse_study(text, "bad.toml", overrides);
-    ADD_FAILURE() << "no error; expected one mentioning " << *parts.begin();
-  } catch (const StudyError& e) {
-    const std::string message = e.what();
-    EXPECT_EQ(message.rfind("bad.toml", 0), 0u) << "message does not start with the file: " << message;
-    for (const std::string& part : parts) {
-      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' missing from: " << message;
-    }
-  }
-}
+using test::expect_error;
+using test::replace;
 
 TEST(StudyFile, LoadsTheValuesItStates) {
   const Study s = parse_study(kValid, "unit.toml");

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "geometry/study_file.hpp"
+#include "study_test_support.hpp"
 
 namespace diefill {
 namespace {
@@ -52,25 +53,8 @@ slow_fill_packing = 0.8
 cell_size = 0.001
 )";
 
-std::string replace(std::string text, const std::string& from, const std::string& to) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << "test text lacks: " << from;
-  return text.replace(at, from.size(), to);
-}
-
-void expect_error(const std::string& text, std::initializer_list<std::string> parts,
-                  const std::vector<Override>& overrides = {}) {
-  try {
-    parse_study(text, "bad.toml", overrides);
-    ADD_FAILURE() << "no error; expected one mentioning " << *parts.begin();
-  } catch (const StudyError& e) {
-    const std::string message = e.what();
-    EXPECT_EQ(message.rfind("bad.toml", 0), 0u) << "message does not start with the file: " << message;
-    for (const std::string& part : parts) {
-      EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' missing from: " << message;
-    }
-  }
-}
+using test::expect_error;
+using test::replace;
 
 TEST(WallSets, LoadTheMotionsTheyState) {
   const Study s = parse_study(kValid, "unit.toml");
