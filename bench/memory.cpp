@@ -6,12 +6,13 @@
 // block of steps (a stable rate is one that does not drift), and how many heap
 // allocations the step loop made once it was running.
 //
-//   bench_memory [--n N] [--steps S] [--block B] [--threads T] [--overlap F]
+//   bench_memory [--n N] [--steps S] [--block B] [--threads T] [--overlap F] [--cell-order rows|morton]
 //     --n N       spheres (default 1000000)
 //     --steps S   steps after the first block (default 500)
 //     --block B   steps per timed block (default 100)
 //     --threads T solver threads (default 1)
 //     --overlap F neighbour overlap as a fraction of the diameter (default 0.001)
+//     --cell-order O  the solver's reordering of the cells: rows (default) or morton
 //
 // Peak RSS is getrusage's ru_maxrss, the whole process (the lattice is built
 // in place; the input copy is moved into the solver).
@@ -63,6 +64,8 @@ int main(int argc, char** argv) {
   long n = 1000000, steps = 500, block = 100;
   int threads = 1;
   double overlap = 0.001;
+  dem::CellOrder cell_order = dem::CellOrder::rows;
+  bool bad = false;
   for (int a = 1; a < argc; ++a) {
     const std::string_view arg = argv[a];
     auto next = [&]() -> const char* { return a + 1 < argc ? argv[++a] : "0"; };
@@ -76,12 +79,16 @@ int main(int argc, char** argv) {
       threads = std::atoi(next());
     } else if (arg == "--overlap") {
       overlap = std::atof(next());
+    } else if (arg == "--cell-order") {
+      const std::string_view v = next();
+      bad = bad || (v != "rows" && v != "morton");
+      cell_order = v == "morton" ? dem::CellOrder::morton : dem::CellOrder::rows;
     } else {
-      fmt::print(stderr, "usage: {} [--n N] [--steps S] [--block B] [--threads T] [--overlap F]\n", argv[0]);
+      fmt::print(stderr, "usage: {} [--n N] [--steps S] [--block B] [--threads T] [--overlap F] [--cell-order rows|morton]\n", argv[0]);
       return 1;
     }
   }
-  if (n < 4 || steps < 0 || block < 1 || threads < 1 || !(overlap >= 0.0 && overlap < 0.1)) {
+  if (bad || n < 4 || steps < 0 || block < 1 || threads < 1 || !(overlap >= 0.0 && overlap < 0.1)) {
     fmt::print(stderr, "bad arguments\n");
     return 1;
   }
@@ -145,6 +152,7 @@ int main(int argc, char** argv) {
              count, cells, overlap, L, threads, threads == 1 ? "" : "s");
   const auto build_start = std::chrono::steady_clock::now();
   dem::Simulation<3> simulation(std::move(walls), std::move(particles), settings);
+  simulation.set_cell_order(cell_order);
   fmt::print("set-up (first neighbour build): {:.2f} s, peak RSS {:.1f} MiB\n",
              std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start).count(), peak_rss_mib());
 

@@ -6,7 +6,7 @@
 // settled packing fraction computed as the peers' analyze.py does.
 //
 //   bench_peer_case CASE DATAFILE [--steps N] [--threads T] [--dump FILE] [--sort] [--zeta Z]
-//                                 [--sort-interval K] [--settle OUT]
+//                                 [--sort-interval K] [--cell-order rows|morton] [--settle OUT]
 //     CASE       model1_2d | model2_2d | bed3d (3D, 50 000 spheres) |
 //                model2_dense | bed3d_dense (the same on a settled bed: DATAFILE from --settle)
 //     DATAFILE   data/<CASE>.data from the peers' gen_data.py (id type diameter density x y z)
@@ -18,6 +18,8 @@
 //     --sort     reorder the particles spatially before the run (diagnostic)
 //     --sort-interval K  reorder along the solver's space-filling curve every K cycles
 //                (default 1000, the solver's; 0: never, the input order throughout)
+//     --cell-order O  how the reordering orders the cells: rows (the solver's default) or
+//                morton (dem/spatial_sort.hpp), for comparing the two
 //     --zeta Z   normal damping ratio instead of the default: 2D DieFill's own for e = 0.5
 //                (damping_ratio_from_restitution); 3D the peers' textbook
 //                zeta = -ln e / sqrt(pi^2 + ln^2 e) = 0.2154 (monodisperse: the peers' gamma_n exactly)
@@ -307,7 +309,7 @@ void write_data(const std::string& file, const dem::Particles<dim>& p, const Dat
 int usage(const char* program) {
   fmt::print(stderr,
              "usage: {} model1_2d|model2_2d|bed3d|model2_dense|bed3d_dense DATAFILE [--steps N] [--threads T] "
-             "[--dump FILE] [--sort] [--sort-interval K] [--zeta Z] [--settle OUT]\n",
+             "[--dump FILE] [--sort] [--sort-interval K] [--cell-order rows|morton] [--zeta Z] [--settle OUT]\n",
              program);
   return 1;
 }
@@ -317,6 +319,7 @@ struct Options {
   std::string dump_file, settle_file;
   bool sort = false;
   long sort_interval = -1;  // -1: the solver's default
+  dem::CellOrder cell_order = dem::CellOrder::rows;
   int threads = 1;
   double zeta = -1.0;  // -1: the case's default
 };
@@ -400,6 +403,7 @@ std::optional<dem::Simulation<dim>> make_simulation(const PeerCase& pc, const Da
   std::optional<dem::Simulation<dim>> simulation;
   simulation.emplace(std::move(walls), std::move(particles), case_settings<dim>(pc, zeta, steps, o.threads));
   if (o.sort_interval >= 0) simulation->set_sort_interval(o.sort_interval);
+  simulation->set_cell_order(o.cell_order);
   return simulation;
 }
 
@@ -448,6 +452,7 @@ int settle(const PeerCase& pc, const DataFile& data, const Options& o) {
     settings.end.cycles = k == 0 ? pc.settle_cycles : pc.relax_cycles;
     dem::Simulation<dim> stage(base->walls(), particles, settings);  // shear histories start afresh
     if (o.sort_interval >= 0) stage.set_sort_interval(o.sort_interval);
+    stage.set_cell_order(o.cell_order);
     stage.set_threads(o.threads);
     stage.run();
     fmt::print("settle stage {}: {} cycles at {:.3g} g, dt {:g} s, local damping {}: KE {:.4g} J, {} contacts\n",
@@ -568,6 +573,13 @@ int main(int argc, char** argv) {
       const auto v = integer(a, "--sort-interval", 0);
       if (!v) return 1;
       o.sort_interval = *v;
+    } else if (arg == "--cell-order" && a + 1 < argc) {
+      const std::string_view v = argv[++a];
+      if (v != "rows" && v != "morton") {
+        fmt::print(stderr, "--cell-order wants rows or morton, not '{}'\n", v);
+        return 1;
+      }
+      o.cell_order = v == "rows" ? dem::CellOrder::rows : dem::CellOrder::morton;
     } else if (arg == "--dump" && a + 1 < argc) {
       o.dump_file = argv[++a];
     } else if (arg == "--settle" && a + 1 < argc) {

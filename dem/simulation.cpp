@@ -394,9 +394,9 @@ void Simulation<dim>::build_gather_index() {
 // predictor learns), the second runs the contact law over those entries as
 // vector lanes (pair_lanes.hpp), the third adds the forces in list order.
 template <int dim>
-template <typename Simulation<dim>::PairPass pass>
+template <typename Simulation<dim>::PairPass pass, typename Integrate>
 void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, std::size_t particle_end,
-                                          std::size_t slot) {
+                                          std::size_t slot, Integrate&& integrate_upto) {
   constexpr bool to_slots = pass == PairPass::crossing_slots;
   // Whether a list entry may cross into another share (and must be looked up in the slots).
   constexpr bool may_cross = pass == PairPass::share_block;
@@ -485,18 +485,11 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
     return;
   }
 
-  // [begin, end) are list entries, ordered by (i, j). i's sums are kept in
-  // registers while its entries run (every j > i, so nothing else adds to i
-  // meanwhile); they start from what the pairs (k, i), k < i, added before.
-  // The additions are those of a loop that adds every entry into pair_sums_
-  // in list order, in the same order.
-  std::int32_t current = -1;
-  PairSums sums_i;
-  const auto switch_to = [&](std::int32_t i) {
-    if (current >= 0) sums[current] = sums_i;
-    current = i;
-    sums_i = sums[i];
-  };
+  // [begin, end) are list entries, ordered by (i, j). Each touching entry
+  // adds into i's and j's sums in list order (the order does not depend on
+  // the shares). i's sums are added in memory, not kept in registers while i's
+  // entries run: the test "is this still i" would be a branch mispredicted at
+  // every change of i, and cost more than the stores (measured: 3-8 %).
   for (std::size_t first = begin; first < end; first += chunk) {
     const std::size_t last = std::min(end, first + chunk);
     // 1. The entries that touch or did (their separation into the lanes).
@@ -525,7 +518,7 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
     // 3. The forces, in list order.
     for (std::size_t m = 0; m < count; ++m) {
       const PairContact<dim>& c = pairs[entry[m]];
-      if (c.i != current) switch_to(c.i);
+      PairSums& sums_i = sums[c.i];
       if (crosses(c)) {
         // A crossing pair, evaluated in the first pass: its i side.
         const PairResult& r = results[slot++];
@@ -545,8 +538,12 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
       ++sums_i.contacts;
       ++sums_j.contacts;
     }
+    // The particles before the next entry's i have all their pair forces
+    // now (every later entry has i and j beyond them): they move on at once,
+    // while their data are still in cache.
+    integrate_upto(last < end ? static_cast<std::size_t>(pairs[last].i) : particle_end);
   }
-  if (current >= 0) sums[current] = sums_i;
+  integrate_upto(particle_end);
 }
 
 // The crossing pairs that end in particles [begin, end) (incoming_ entries
@@ -681,9 +678,17 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
   StepMeasures m;
   bool moved_far = false;
   const std::size_t n = particles_.size();
+  // The particles [done, upto) through the wall contacts and the integrator
+  // (in order: the first of a tie keeps the critical particle).
+  const auto integration = [this, measure](std::size_t first, StepMeasures& measures, bool& moved) {
+    return [this, measure, done = first, &measures, &moved](std::size_t upto) mutable {
+      if (upto <= done) return;
+      gather_and_integrate(done, upto, measure, measures, moved);
+      done = upto;
+    };
+  };
   if (threads <= 1) {
-    compute_pair_forces<PairPass::whole_list>(0, pairs_.size(), n, 0);
-    gather_and_integrate(0, n, measure, m, moved_far);
+    compute_pair_forces<PairPass::whole_list>(0, pairs_.size(), n, 0, integration(0, m, moved_far));
   } else {
     // One share per thread, always on the same thread (static): a share's
     // particles and pairs then stay in its core's cache from step to step.
@@ -700,17 +705,18 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
 #pragma omp for schedule(static)
       for (std::ptrdiff_t t = 0; t < shares; ++t) {
         const auto part = static_cast<std::size_t>(t), parts = static_cast<std::size_t>(shares);
-        compute_pair_forces<PairPass::crossing_slots>(slots * part / parts, slots * (part + 1) / parts, 0, 0);
+        compute_pair_forces<PairPass::crossing_slots>(slots * part / parts, slots * (part + 1) / parts, 0, 0,
+                                                      [](std::size_t) {});
       }
       // (implicit barrier: every crossing pair's slot is written)
 #pragma omp for schedule(static)
       for (std::ptrdiff_t t = 0; t < shares; ++t) {
         const auto first = static_cast<std::size_t>(share_start_[t]), last = static_cast<std::size_t>(share_start_[t + 1]);
         gather_incoming(static_cast<std::size_t>(incoming_start_[t]), static_cast<std::size_t>(incoming_start_[t + 1]));
-        compute_pair_forces<PairPass::share_block>(static_cast<std::size_t>(as_i_start_[first]), static_cast<std::size_t>(as_i_start_[last]),
-                                   last, static_cast<std::size_t>(cross_start_[t]));
         bool moved = false;
-        gather_and_integrate(first, last, measure, share_measures_[static_cast<std::size_t>(t)], moved);
+        compute_pair_forces<PairPass::share_block>(
+            static_cast<std::size_t>(as_i_start_[first]), static_cast<std::size_t>(as_i_start_[last]), last,
+            static_cast<std::size_t>(cross_start_[t]), integration(first, share_measures_[static_cast<std::size_t>(t)], moved));
         share_moved_[static_cast<std::size_t>(t)] = moved;
       }
     }
@@ -731,8 +737,8 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
   return m;
 }
 
-// Reorders the particles along a Morton curve of their neighbour cells
-// (SpatialSort), carries the contact histories over to the new indices, and
+// Reorders the particles by their neighbour cells (SpatialSort, in
+// cell_order_), carries the contact histories over to the new indices, and
 // rebuilds the lists. The order depends on the positions and the current order
 // only, so a run restored from a checkpoint sorts as the run that wrote it.
 template <int dim>
@@ -740,7 +746,7 @@ void Simulation<dim>::sort_particles() {
   const std::size_t n = particles_.size();
   if (n < 2) return;
   const double r_max = *std::max_element(particles_.radius.begin(), particles_.radius.end());
-  const std::vector<std::int32_t>& order = spatial_sort_.order(particles_.position, 2.0 * r_max + settings_.skin);
+  const std::vector<std::int32_t>& order = spatial_sort_.order(particles_.position, 2.0 * r_max + settings_.skin, cell_order_);
   new_index_.resize(n);
   bool identity = true;
   for (std::size_t k = 0; k < n; ++k) {

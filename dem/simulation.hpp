@@ -93,6 +93,9 @@ class Simulation {
   // checkpoint keeps it); outputs are written by particle id.
   void set_sort_interval(long cycles);
   static constexpr long default_sort_interval = 1000;
+  // How the sort orders the cells (spatial_sort.hpp; default rows). Part of
+  // the run's definition, as the interval is: a restored run must use the same.
+  void set_cell_order(CellOrder order) { cell_order_ = order; }
 
   // The state to resume from. Taking a snapshot makes this simulation rebuild
   // its neighbour lists at the next cycle, exactly as restore() does, so a run
@@ -138,8 +141,11 @@ class Simulation {
   // The pair passes of a step: with one share, the whole list; with several,
   // the pairs that cross between shares into slots, then each share's block.
   enum class PairPass { whole_list, crossing_slots, share_block };
-  template <PairPass pass>
-  void compute_pair_forces(std::size_t begin, std::size_t end, std::size_t particle_end, std::size_t slot);
+  // integrate_upto(p): every particle before p has all its pair forces (the
+  // list and share passes move them on at once; the slot pass calls nothing).
+  template <PairPass pass, typename Integrate>
+  void compute_pair_forces(std::size_t begin, std::size_t end, std::size_t particle_end, std::size_t slot,
+                           Integrate&& integrate_upto);
   void gather_incoming(std::size_t first, std::size_t last);
   void gather_and_integrate(std::size_t begin, std::size_t end, bool measure, StepMeasures& m, bool& moved_far);
   StepMeasures forces_and_integrate(bool measure);
@@ -205,6 +211,7 @@ class Simulation {
   std::vector<char> share_moved_;
   // Reordering along the space-filling curve, with its scratch arrays (kept).
   long sort_interval_ = default_sort_interval;
+  CellOrder cell_order_ = CellOrder::rows;
   SpatialSort<dim> spatial_sort_;
   std::vector<std::int32_t> new_index_;
   std::vector<Vec> scratch_vec_;        // also for spins in 3D

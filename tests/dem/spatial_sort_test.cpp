@@ -1,5 +1,6 @@
-// Shows that reordering particles along the space-filling curve is a
-// permutation that depends on the state only, and that with it the solver is
+// Shows that reordering particles by their cells (rows, or a Morton curve) is
+// a permutation that depends on the state only, that the rows keep
+// neighbours within two planes in memory, and that with it the solver is
 // still bit-identical for any thread count and across a checkpoint, in 2D and 3D.
 
 #include <gtest/gtest.h>
@@ -32,10 +33,10 @@ std::vector<typename Dimension<dim>::Vec> random_points(std::size_t n, unsigned 
 }
 
 template <int dim>
-void check_order_is_a_deterministic_permutation() {
+void check_order_is_a_deterministic_permutation(CellOrder cell_order) {
   const auto x = random_points<dim>(5000, 7);
   SpatialSort<dim> sort;
-  const std::vector<std::int32_t> order = sort.order(x, 0.05);
+  const std::vector<std::int32_t> order = sort.order(x, 0.05, cell_order);
   std::vector<std::int32_t> sorted = order;
   std::sort(sorted.begin(), sorted.end());
   std::vector<std::int32_t> identity(x.size());
@@ -43,14 +44,14 @@ void check_order_is_a_deterministic_permutation() {
   EXPECT_EQ(sorted, identity) << "a permutation";
   EXPECT_NE(order, identity) << "random points do get reordered";
   SpatialSort<dim> other;
-  EXPECT_EQ(other.order(x, 0.05), order) << "the same state gives the same order";
+  EXPECT_EQ(other.order(x, 0.05, cell_order), order) << "the same state gives the same order";
 
   // Sorting the sorted points again changes nothing, and neighbours along the
   // order are close: consecutive particles are in the same or a nearby cell.
   auto y = x;
   std::vector<typename Dimension<dim>::Vec> scratch;
   SpatialSort<dim>::permute(y, order, scratch);
-  const std::vector<std::int32_t> again = sort.order(y, 0.05);
+  const std::vector<std::int32_t> again = sort.order(y, 0.05, cell_order);
   EXPECT_EQ(again, identity);
   double step = 0.0;
   for (std::size_t k = 1; k < y.size(); ++k) step += (y[k] - y[k - 1]).norm();
@@ -59,8 +60,66 @@ void check_order_is_a_deterministic_permutation() {
   EXPECT_LT(step, 0.25 * random_step);
 }
 
-TEST(SpatialSort, OrderIsADeterministicPermutation2d) { check_order_is_a_deterministic_permutation<2>(); }
-TEST(SpatialSort, OrderIsADeterministicPermutation3d) { check_order_is_a_deterministic_permutation<3>(); }
+TEST(SpatialSort, OrderIsADeterministicPermutation2d) {
+  check_order_is_a_deterministic_permutation<2>(CellOrder::rows);
+  check_order_is_a_deterministic_permutation<2>(CellOrder::morton);
+}
+TEST(SpatialSort, OrderIsADeterministicPermutation3d) {
+  check_order_is_a_deterministic_permutation<3>(CellOrder::rows);
+  check_order_is_a_deterministic_permutation<3>(CellOrder::morton);
+}
+
+// The row order's promise (spatial_sort.hpp): particles closer than a cell
+// are at most two planes apart in memory, the planes being slices one cell
+// thick across the longest axis. Random points in a 0.3 x 1 x 0.5 box (the
+// longest axis is y), cells of 0.05: for every such pair the distance in
+// memory is below the particles of the two largest neighbouring planes. A
+// Morton order breaks the bound (its large jumps), and so would rows across
+// a shorter axis, whose planes hold more particles.
+std::size_t largest_memory_gap(CellOrder cell_order, std::size_t* plane_bound) {
+  constexpr double cell = 0.05;
+  std::vector<Eigen::Vector3d> x = random_points<3>(4000, 11);
+  for (auto& p : x) p = p.cwiseProduct(Eigen::Vector3d(0.3, 1.0, 0.5));
+  SpatialSort<3> sort;
+  std::vector<Eigen::Vector3d> scratch;
+  SpatialSort<3>::permute(x, sort.order(x, cell, cell_order), scratch);
+  double lo = x[0].y();
+  for (const auto& p : x) lo = std::min(lo, p.y());
+  std::map<long, std::size_t> in_plane;
+  for (const auto& p : x) ++in_plane[static_cast<long>((p.y() - lo) / cell)];
+  *plane_bound = 0;
+  for (const auto& [plane, count] : in_plane) {
+    const auto next = in_plane.find(plane + 1);
+    *plane_bound = std::max(*plane_bound, count + (next == in_plane.end() ? 0 : next->second));
+  }
+  std::size_t gap = 0;
+  for (std::size_t a = 0; a < x.size(); ++a) {
+    for (std::size_t b = a + 1; b < x.size(); ++b) {
+      if ((x[a] - x[b]).squaredNorm() < cell * cell) gap = std::max(gap, b - a);
+    }
+  }
+  return gap;
+}
+
+TEST(SpatialSort, RowsKeepNeighboursWithinTwoPlanes) {
+  std::size_t bound = 0;
+  const std::size_t rows_gap = largest_memory_gap(CellOrder::rows, &bound);
+  EXPECT_LT(rows_gap, bound);
+  EXPECT_GT(rows_gap, bound / 4) << "the bound is not loose: neighbours do lie a plane apart";
+  const std::size_t morton_gap = largest_memory_gap(CellOrder::morton, &bound);
+  EXPECT_GT(morton_gap, 2 * bound) << "Morton's jumps (what the rows avoid)";
+}
+
+TEST(SpatialSort, RowKeyPutsTheFirstAxisSlowest) {
+  const int axes[3] = {1, 2, 0};
+  const std::int64_t a[3] = {5, 0, 0}, b[3] = {0, 1, 0}, c[3] = {0, 0, 1};
+  EXPECT_EQ(row_key(a, axes, 3), 5u) << "x (last) is the fastest";
+  EXPECT_EQ(row_key(c, axes, 3), std::uint64_t{1} << 21) << "z in the middle";
+  EXPECT_EQ(row_key(b, axes, 3), std::uint64_t{1} << 42) << "y (first) is the slowest";
+  const int axes2[2] = {0, 1};
+  const std::int64_t d[2] = {2, 3};
+  EXPECT_EQ(row_key(d, axes2, 2), (std::uint64_t{2} << 32) | 3u);
+}
 
 TEST(SpatialSort, MortonKeyInterleavesTheCoordinates) {
   const std::int64_t a[2] = {1, 0}, b[2] = {0, 1}, c[2] = {3, 3};
