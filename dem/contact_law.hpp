@@ -123,8 +123,7 @@ struct ContactState {
   Vec normal;
   Vec relative_velocity;
   // sqrt(m*), m* = m_i m_j / (m_i + m_j) (on a wall m_i): the dashpots scale
-  // with sqrt(k m*) = sqrt(k) sqrt(m*), and a pair's sqrt(m*) is fixed, so the
-  // force loop takes it from a table built with the neighbour list.
+  // with sqrt(k m*) = sqrt(k) sqrt(m*), so the law takes sqrt(m*), not m*.
   double root_effective_mass;
   double dt;
   Vec shear_force;  // stored from the last step: the shear history on i

@@ -36,7 +36,7 @@ struct PairLanes {
   alignas(64) double spin_j[spin_size][capacity];  // w_j
   alignas(64) double shear[dim][capacity];                // the stored shear force on i
   alignas(64) double radius_i[capacity], radius_j[capacity];
-  alignas(64) double root_mass[capacity];  // sqrt(m*)
+  alignas(64) double inverse_mass_sum[capacity];  // 1/m_i + 1/m_j = 1/m*
   // Outputs, per lane.
   alignas(64) double normal_force[capacity];  // open_contact where the bodies are apart
   alignas(64) double shear_history[dim][capacity];  // zero where apart
@@ -77,7 +77,7 @@ struct PairLanes {
     for (int d = 0; d < dim; ++d) separation[d][m] = velocity[d][m] = shear[d][m] = 0.0;
     separation[0][m] = 3.0;
     for (int d = 0; d < spin_size; ++d) spin_i[d][m] = spin_j[d][m] = 0.0;
-    radius_i[m] = radius_j[m] = root_mass[m] = 1.0;
+    radius_i[m] = radius_j[m] = inverse_mass_sum[m] = 1.0;
   }
 };
 
@@ -182,7 +182,9 @@ DIEFILL_LANE_KERNEL void evaluate_lanes(PairLanes<dim>& lanes, std::size_t count
     // w_i x (b_i n) + w_j x (b_j n) in one cross product.
     s.relative_velocity =
         get(lanes.velocity, m) + spin_cross(bi * get_spin(lanes.spin_i, m) + bj * get_spin(lanes.spin_j, m), n);
-    s.root_effective_mass = lanes.root_mass[m];
+    // sqrt(m*) here rather than from a table per list entry: the table was 8
+    // bytes more per entry to stream through the cache every step.
+    s.root_effective_mass = std::sqrt(1.0 / lanes.inverse_mass_sum[m]);
     s.effective_radius = hertz ? ri * rj / reach : 0.0;
     s.dt = dt;
     s.shear_force = get(lanes.shear, m);

@@ -215,12 +215,6 @@ void Simulation<dim>::rebuild_neighbours() {
   const auto& radius = particles_.radius;
   const double skin = settings_.skin;
   neighbour_list_.rebuild(x, radius, skin, pairs_, settings_.period_z, settings_.threads);
-  // sqrt(m*) of every entry, for the dashpots (see ContactState).
-  pair_root_mass_.resize(pairs_.size());
-  for (std::size_t k = 0; k < pairs_.size(); ++k) {
-    const auto i = static_cast<std::size_t>(pairs_[k].i), j = static_cast<std::size_t>(pairs_[k].j);
-    pair_root_mass_[k] = std::sqrt(1.0 / (inverse_mass_[i] + inverse_mass_[j]));
-  }
 
   // Wall candidates, ordered by (particle, wall); histories carry over.
   old_wall_contacts_.swap(wall_contacts_);
@@ -409,7 +403,7 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
   const Vec* v = particles_.velocity.data();
   const Spin* w = particles_.spin.data();
   const double* radius = particles_.radius.data();
-  const double* root_mass = pair_root_mass_.data();
+  const double* inverse_mass = inverse_mass_.data();
   PairContact<dim>* pairs = pairs_.data();
   PairResult* results = pair_results_.data();
   PairSums* sums = pair_sums_.data();
@@ -434,7 +428,7 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
     Lanes::put(lanes.shear, m, c.shear);
     lanes.radius_i[m] = radius[i];
     lanes.radius_j[m] = radius[j];
-    lanes.root_mass[m] = root_mass[entry[m]];
+    lanes.inverse_mass_sum[m] = inverse_mass[i] + inverse_mass[j];
   };
   const auto run_law = [&](std::size_t count) {
     if (hertz) {

@@ -177,7 +177,6 @@ class Simulation {
   // Neighbour lists and contact histories.
   NeighbourList<dim> neighbour_list_;
   std::vector<PairContact<dim>> pairs_;
-  std::vector<double> pair_root_mass_;  // sqrt(m*) of each entry of pairs_
   std::vector<WallContact<dim>> wall_contacts_;
   std::vector<WallContact<dim>> old_wall_contacts_;
   struct EdgeCandidate {

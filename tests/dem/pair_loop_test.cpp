@@ -141,7 +141,8 @@ void expect_lanes_match_the_law(const ContactLaw& law, double velocity_scale, do
     const Vec3 d = random_vec(1.0).normalized() * ((ri + rj) * (1.0 + 0.02 * u(gen)));
     const Vec3 v = random_vec(velocity_scale), wi = random_vec(velocity_scale / ri), wj = random_vec(velocity_scale / rj);
     const Vec3 shear = random_vec(shear_scale);
-    const double root_mass = std::sqrt(1e-4 * (1.0 + u(gen) * 0.5));
+    const double inverse_mass_sum = 1e4 / (1.0 + u(gen) * 0.5);  // 1/m*
+    const double root_mass = std::sqrt(1.0 / inverse_mass_sum);
     PairLanes<3>::put(lanes.separation, m, d);
     PairLanes<3>::put(lanes.velocity, m, v);
     PairLanes<3>::put_spin(lanes.spin_i, m, wi);
@@ -149,7 +150,7 @@ void expect_lanes_match_the_law(const ContactLaw& law, double velocity_scale, do
     PairLanes<3>::put(lanes.shear, m, shear);
     lanes.radius_i[m] = ri;
     lanes.radius_j[m] = rj;
-    lanes.root_mass[m] = root_mass;
+    lanes.inverse_mass_sum[m] = inverse_mass_sum;
     expected.push_back(one_contact(law, d, v, wi, wj, shear, ri, rj, root_mass, 1e-6));
     apart += expected.back().normal_force < 0.0;
     slipping += expected.back().normal_force >= 0.0 &&
