@@ -257,7 +257,12 @@ void Simulation<dim>::rebuild_neighbours() {
   }
 
   build_gather_index();
-  position_at_build_ = x;
+  position_at_build_.resize(x.size());
+  build_rounding_ = 0.0;
+  for (std::size_t p = 0; p < x.size(); ++p) {
+    position_at_build_[p] = x[p].template cast<float>();
+    build_rounding_ = std::max(build_rounding_, (x[p] - position_at_build_[p].template cast<double>()).norm());
+  }
   wall_offset_since_build_.assign(walls_.size(), Vec::Zero());
   rebuild_due_ = false;
 }
@@ -570,14 +575,16 @@ void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, b
   Spin* w = particles_.spin.data();
   const double* radius = particles_.radius.data();
   const double* mass = particles_.mass.data();
-  const Vec* x_build = position_at_build_.data();
+  const Eigen::Matrix<float, dim, 1>* x_build = position_at_build_.data();
   const std::int32_t* wall_start = wall_start_.data();
   WallContact<dim>* wall_contacts = wall_contacts_.data();
   PairSums* sums = pair_sums_.data();
   const Vec g = settings_.gravity;
   const double alpha = settings_.local_damping;
   const double dt = dt_;
-  const double half_skin2 = 0.25 * settings_.skin * settings_.skin;
+  // (A limit below zero: every particle counts as moved far; the lists are rebuilt each step.)
+  const double limit = 0.5 * settings_.skin - build_rounding_;
+  const double limit2 = limit > 0.0 ? limit * limit : -1.0;
   [[maybe_unused]] const double period_z = settings_.period_z;  // 3D only
   const ContactLaw& law = settings_.particle_law;
   const ContactLaw& wall_law = settings_.wall_law;
@@ -643,7 +650,7 @@ void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, b
     }
 
     // Not "> limit": a NaN position must count as moved far (a wrapped one does too).
-    moved_far |= !((x[p] - x_build[p]).squaredNorm() <= half_skin2);
+    moved_far |= !((x[p] - x_build[p].template cast<double>()).squaredNorm() <= limit2);
 
     // 1 / (critical step)^2 of this particle with its current contacts.
     if (k[0] > 0.0) {

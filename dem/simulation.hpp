@@ -183,7 +183,13 @@ class Simulation {
     std::int32_t particle, edge;
   };
   std::vector<EdgeCandidate> leak_candidates_;  // centres within a skin of an outline edge
-  std::vector<Vec> position_at_build_;
+  // The positions at the last list build, in single precision (half the bytes
+  // that the step's moved-far test streams through the cache), and the
+  // largest distance that rounding put between a stored and a true position:
+  // the test allows half the skin less that, so it never misses a particle
+  // that moved half a skin.
+  std::vector<Eigen::Matrix<float, dim, 1>> position_at_build_;
+  double build_rounding_ = 0.0;
   std::vector<Vec> wall_offset_since_build_;
   mutable bool rebuild_due_ = true;
 
