@@ -714,10 +714,15 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
       for (std::ptrdiff_t t = 0; t < shares; ++t) {
         const auto first = static_cast<std::size_t>(share_start_[t]), last = static_cast<std::size_t>(share_start_[t + 1]);
         gather_incoming(static_cast<std::size_t>(incoming_start_[t]), static_cast<std::size_t>(incoming_start_[t + 1]));
+        // The share's measures in locals, stored once: the shares' records
+        // share cache lines, and storing them chunk by chunk made the
+        // threads fight over those lines.
+        StepMeasures measures;
         bool moved = false;
         compute_pair_forces<PairPass::share_block>(
             static_cast<std::size_t>(as_i_start_[first]), static_cast<std::size_t>(as_i_start_[last]), last,
-            static_cast<std::size_t>(cross_start_[t]), integration(first, share_measures_[static_cast<std::size_t>(t)], moved));
+            static_cast<std::size_t>(cross_start_[t]), integration(first, measures, moved));
+        share_measures_[static_cast<std::size_t>(t)] = measures;
         share_moved_[static_cast<std::size_t>(t)] = moved;
       }
     }
