@@ -80,9 +80,9 @@ int main(int argc, char** argv) {
     } else if (arg == "--overlap") {
       overlap = std::atof(next());
     } else if (arg == "--cell-order") {
-      const std::string_view v = next();
-      bad = bad || (v != "rows" && v != "morton");
-      cell_order = v == "morton" ? dem::CellOrder::morton : dem::CellOrder::rows;
+      const auto order = dem::parse_cell_order(next());
+      bad = bad || !order;
+      cell_order = order.value_or(cell_order);
     } else {
       fmt::print(stderr, "usage: {} [--n N] [--steps S] [--block B] [--threads T] [--overlap F] [--cell-order rows|morton]\n", argv[0]);
       return 1;
@@ -148,8 +148,8 @@ int main(int argc, char** argv) {
 
   const std::size_t count = particles.size();
   fmt::print("bench_memory: {} spheres R = 1 mm in an FCC lattice ({} cells a side, neighbour overlap {} of the "
-             "diameter), box {:.4f} m, {} thread{}\n",
-             count, cells, overlap, L, threads, threads == 1 ? "" : "s");
+             "diameter), box {:.4f} m, {} thread{}, cells in {} order\n",
+             count, cells, overlap, L, threads, threads == 1 ? "" : "s", dem::to_string(cell_order));
   const auto build_start = std::chrono::steady_clock::now();
   dem::Simulation<3> simulation(std::move(walls), std::move(particles), settings);
   simulation.set_cell_order(cell_order);

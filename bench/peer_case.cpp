@@ -490,8 +490,8 @@ int run_case(const PeerCase& pc, const std::string& data_file, const DataFile& d
                pc.name, n, data_file, o.sort ? " (spatially sorted)" : "", pc.width, pc.depth);
   }
   fmt::print("kn = ks = {:g} N/m, mu 0.1 / wall 0.3, viscous normal damping zeta {:.4f}, no local damping, "
-             "dt {:g} s fixed, skin {:g} m, {} steps, {} thread{}\n",
-             pc.kn, zeta, pc.dt, pc.skin, steps, o.threads, o.threads == 1 ? "" : "s");
+             "dt {:g} s fixed, skin {:g} m, {} steps, {} thread{}, cells in {} order\n",
+             pc.kn, zeta, pc.dt, pc.skin, steps, o.threads, o.threads == 1 ? "" : "s", dem::to_string(o.cell_order));
 
   double seconds = 0.0;
   std::optional<dem::Simulation<dim>> simulation;
@@ -575,11 +575,12 @@ int main(int argc, char** argv) {
       o.sort_interval = *v;
     } else if (arg == "--cell-order" && a + 1 < argc) {
       const std::string_view v = argv[++a];
-      if (v != "rows" && v != "morton") {
+      const auto order = dem::parse_cell_order(v);
+      if (!order) {
         fmt::print(stderr, "--cell-order wants rows or morton, not '{}'\n", v);
         return 1;
       }
-      o.cell_order = v == "rows" ? dem::CellOrder::rows : dem::CellOrder::morton;
+      o.cell_order = *order;
     } else if (arg == "--dump" && a + 1 < argc) {
       o.dump_file = argv[++a];
     } else if (arg == "--settle" && a + 1 < argc) {

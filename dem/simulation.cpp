@@ -423,7 +423,7 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
     if constexpr (dim == 3) d.z() = nearest_image_z(d.z(), period_z);
     return d;
   };
-  // Lane m from list entry entry[m], whose separation is already in place.
+  // Lane m from list entry entry[m], whose separation and radii are already in place.
   const auto gather = [&](std::size_t m) {
     const PairContact<dim>& c = pairs[entry[m]];
     const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
@@ -431,8 +431,6 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
     Lanes::put_spin(lanes.spin_i, m, w[i]);
     Lanes::put_spin(lanes.spin_j, m, w[j]);
     Lanes::put(lanes.shear, m, c.shear);
-    lanes.radius_i[m] = radius[i];
-    lanes.radius_j[m] = radius[j];
     lanes.inverse_mass_sum[m] = inverse_mass[i] + inverse_mass[j];
   };
   const auto run_law = [&](std::size_t count) {
@@ -450,11 +448,16 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
     return c.normal_force >= 0.0;
   };
 
-  // Whether entry c (separation d) goes through the law: its bodies touch, or
-  // touched at the last step (the law then opens the contact). The others
-  // are apart and were: nothing changes for them.
-  const auto needs_law = [&](const PairContact<dim>& c, const Vec& d) {
-    const double reach = radius[c.i] + radius[c.j];
+  // Entry c's separation and radii into lane m, and whether it goes through
+  // the law: its bodies touch, or touched at the last step (the law then
+  // opens the contact). The others are apart and were: nothing changes for
+  // them, and the next entry takes lane m.
+  const auto stage = [&](std::size_t m, const PairContact<dim>& c) {
+    const Vec d = separation(c);
+    const double ri = radius[c.i], rj = radius[c.j], reach = ri + rj;
+    Lanes::put(lanes.separation, m, d);
+    lanes.radius_i[m] = ri;
+    lanes.radius_j[m] = rj;
     return (d.squaredNorm() < reach * reach) | (c.normal_force >= 0.0);  // "|": no branch
   };
 
@@ -466,10 +469,7 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
       for (std::size_t at = first; at < last; ++at) {
         entry[count] = static_cast<std::size_t>(cross_pairs[at]);
         slot_of[count] = at;
-        const PairContact<dim>& c = pairs[entry[count]];
-        const Vec d = separation(c);
-        Lanes::put(lanes.separation, count, d);
-        count += needs_law(c, d);
+        count += stage(count, pairs[entry[count]]);
       }
       for (std::size_t m = 0; m < count; ++m) gather(m);
       run_law(count);
@@ -491,19 +491,13 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
   // every change of i, and cost more than the stores (measured: 3-8 %).
   for (std::size_t first = begin; first < end; first += chunk) {
     const std::size_t last = std::min(end, first + chunk);
-    // 1. The entries that touch or did (their separation into the lanes).
+    // 1. The entries that touch or did (their separation and radii into the lanes).
     std::size_t count = 0;
     for (std::size_t k = first; k < last; ++k) {
       const PairContact<dim>& c = pairs[k];
-      bool needed = true;  // a crossing pair: its slot is taken at its place in the list
-      Vec d = Vec::Constant(0.0);
-      if (!crosses(c)) {
-        d = separation(c);
-        needed = needs_law(c, d);
-      }
       entry[count] = k;
-      Lanes::put(lanes.separation, count, d);
-      count += needed;
+      // A crossing pair always takes a lane: its slot is read at its place in the list.
+      count += crosses(c) || stage(count, c);
     }
     // 2. The law, lane by lane.
     for (std::size_t m = 0; m < count; ++m) {

@@ -214,7 +214,7 @@ class Simulation {
   std::vector<PairResult> pair_results_;  // one per crossing pair
   std::vector<StepMeasures> share_measures_;
   std::vector<char> share_moved_;
-  // Reordering along the space-filling curve, with its scratch arrays (kept).
+  // Reordering by cells (spatial_sort.hpp), with its scratch arrays (kept).
   long sort_interval_ = default_sort_interval;
   CellOrder cell_order_ = CellOrder::rows;
   SpatialSort<dim> spatial_sort_;

@@ -14,26 +14,33 @@ std::uint64_t spread_bits(std::uint64_t v, int bits, int stride) {
   return out;
 }
 
+// Bits per cell coordinate in a 64-bit key, and a coordinate clamped to them.
+int key_bits(int dim) { return dim == 3 ? 21 : 32; }
+std::uint64_t key_coordinate(std::int64_t c, int bits) {
+  return static_cast<std::uint64_t>(std::clamp<std::int64_t>(c, 0, (std::int64_t{1} << bits) - 1));
+}
+
 }  // namespace
 
+const char* to_string(CellOrder order) { return order == CellOrder::rows ? "rows" : "morton"; }
+
+std::optional<CellOrder> parse_cell_order(std::string_view name) {
+  if (name == "rows") return CellOrder::rows;
+  if (name == "morton") return CellOrder::morton;
+  return std::nullopt;
+}
+
 std::uint64_t morton_key(const std::int64_t* cell, int dim) {
-  const int bits = dim == 3 ? 21 : 32;
-  const std::int64_t max = (std::int64_t{1} << bits) - 1;
+  const int bits = key_bits(dim);
   std::uint64_t key = 0;
-  for (int d = 0; d < dim; ++d) {
-    const auto c = static_cast<std::uint64_t>(std::clamp<std::int64_t>(cell[d], 0, max));
-    key |= spread_bits(c, bits, dim) << d;
-  }
+  for (int d = 0; d < dim; ++d) key |= spread_bits(key_coordinate(cell[d], bits), bits, dim) << d;
   return key;
 }
 
 std::uint64_t row_key(const std::int64_t* cell, const int* axes, int dim) {
-  const int bits = dim == 3 ? 21 : 32;
-  const std::int64_t max = (std::int64_t{1} << bits) - 1;
+  const int bits = key_bits(dim);
   std::uint64_t key = 0;
-  for (int a = 0; a < dim; ++a) {
-    key = (key << bits) | static_cast<std::uint64_t>(std::clamp<std::int64_t>(cell[axes[a]], 0, max));
-  }
+  for (int a = 0; a < dim; ++a) key = (key << bits) | key_coordinate(cell[axes[a]], bits);
   return key;
 }
 

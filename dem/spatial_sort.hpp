@@ -21,6 +21,8 @@
 // sorts exactly as the run that wrote it, and the thread count plays no part.
 
 #include <cstdint>
+#include <optional>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -29,6 +31,9 @@
 namespace diefill::dem {
 
 enum class CellOrder { rows, morton };
+const char* to_string(CellOrder order);
+// "rows" or "morton" (as bench options spell it); nothing for anything else.
+std::optional<CellOrder> parse_cell_order(std::string_view name);
 
 // Morton key of a cell: the bits of its coordinates interleaved (21 bits per
 // coordinate in 3D, 32 in 2D; coordinates beyond that are clamped).

@@ -76,7 +76,12 @@ TEST(SpatialSort, OrderIsADeterministicPermutation3d) {
 // memory is below the particles of the two largest neighbouring planes. A
 // Morton order breaks the bound (its large jumps), and so would rows across
 // a shorter axis, whose planes hold more particles.
-std::size_t largest_memory_gap(CellOrder cell_order, std::size_t* plane_bound) {
+struct MemoryGap {
+  std::size_t largest;      // between two particles closer than a cell
+  std::size_t plane_bound;  // particles in the two largest neighbouring planes
+};
+
+MemoryGap largest_memory_gap(CellOrder cell_order) {
   constexpr double cell = 0.05;
   std::vector<Eigen::Vector3d> x = random_points<3>(4000, 11);
   for (auto& p : x) p = p.cwiseProduct(Eigen::Vector3d(0.3, 1.0, 0.5));
@@ -87,27 +92,25 @@ std::size_t largest_memory_gap(CellOrder cell_order, std::size_t* plane_bound) {
   for (const auto& p : x) lo = std::min(lo, p.y());
   std::map<long, std::size_t> in_plane;
   for (const auto& p : x) ++in_plane[static_cast<long>((p.y() - lo) / cell)];
-  *plane_bound = 0;
+  MemoryGap gap{0, 0};
   for (const auto& [plane, count] : in_plane) {
     const auto next = in_plane.find(plane + 1);
-    *plane_bound = std::max(*plane_bound, count + (next == in_plane.end() ? 0 : next->second));
+    gap.plane_bound = std::max(gap.plane_bound, count + (next == in_plane.end() ? 0 : next->second));
   }
-  std::size_t gap = 0;
   for (std::size_t a = 0; a < x.size(); ++a) {
     for (std::size_t b = a + 1; b < x.size(); ++b) {
-      if ((x[a] - x[b]).squaredNorm() < cell * cell) gap = std::max(gap, b - a);
+      if ((x[a] - x[b]).squaredNorm() < cell * cell) gap.largest = std::max(gap.largest, b - a);
     }
   }
   return gap;
 }
 
 TEST(SpatialSort, RowsKeepNeighboursWithinTwoPlanes) {
-  std::size_t bound = 0;
-  const std::size_t rows_gap = largest_memory_gap(CellOrder::rows, &bound);
-  EXPECT_LT(rows_gap, bound);
-  EXPECT_GT(rows_gap, bound / 4) << "the bound is not loose: neighbours do lie a plane apart";
-  const std::size_t morton_gap = largest_memory_gap(CellOrder::morton, &bound);
-  EXPECT_GT(morton_gap, 2 * bound) << "Morton's jumps (what the rows avoid)";
+  const MemoryGap rows = largest_memory_gap(CellOrder::rows);
+  EXPECT_LT(rows.largest, rows.plane_bound);
+  EXPECT_GT(rows.largest, rows.plane_bound / 4) << "the bound is not loose: neighbours do lie a plane apart";
+  const MemoryGap morton = largest_memory_gap(CellOrder::morton);
+  EXPECT_GT(morton.largest, 2 * morton.plane_bound) << "Morton's jumps (what the rows avoid)";
 }
 
 TEST(SpatialSort, RowKeyPutsTheFirstAxisSlowest) {
