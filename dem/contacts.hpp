@@ -1,7 +1,11 @@
 #pragma once
-// The per-pair records the force loop walks: one per Verlet-list entry, with
-// the contact's shear history. Entries whose bodies do not touch carry no
-// history (normal_force = open_contact, shear zero).
+// The per-pair records the force loop walks, one per Verlet-list entry, in
+// two arrays: the pair itself (read every step, written only at a rebuild)
+// and its contact history (read and written only where the bodies touch or
+// touched). Split so that the step streams 8 bytes for an entry whose bodies
+// are apart, not the whole record, and writes back only the histories.
+// Entries whose bodies do not touch carry no history (normal_force =
+// open_contact, shear zero).
 
 #include <cstdint>
 
@@ -12,10 +16,13 @@ namespace diefill::dem {
 // normal_force value of a list entry whose bodies are apart.
 inline constexpr double open_contact = -1.0;
 
-template <int dim>
-struct PairContact {
-  using Vec = typename Dimension<dim>::Vec;
+struct PairEntry {
   std::int32_t i = 0, j = 0;  // memory indices, i < j
+};
+
+template <int dim>
+struct ContactHistory {
+  using Vec = typename Dimension<dim>::Vec;
   double normal_force = open_contact;
   Vec shear = Vec::Zero();  // shear force on i
 };

@@ -9,9 +9,12 @@ namespace diefill::dem {
 
 template <int dim>
 void NeighbourList<dim>::rebuild(const std::vector<Vec>& position, const std::vector<double>& radius,
-                                 double skin, std::vector<PairContact<dim>>& pairs, double period_z, int threads) {
+                                 double skin, std::vector<PairEntry>& pairs,
+                                 std::vector<ContactHistory<dim>>& histories, double period_z, int threads) {
   old_pairs_.swap(pairs);
+  old_histories_.swap(histories);
   pairs.clear();
+  histories.clear();
   threads = std::max(threads, 1);
   const auto n = static_cast<std::int32_t>(position.size());
   if (n == 0) return;
@@ -124,25 +127,23 @@ void NeighbourList<dim>::rebuild(const std::vector<Vec>& position, const std::ve
   const auto fill_pairs = [&](const Block& block, std::int32_t first_i, std::int32_t last_i) {
     auto old_cursor = static_cast<std::size_t>(
         std::lower_bound(old_pairs_.begin(), old_pairs_.end(), first_i,
-                         [](const PairContact<dim>& c, std::int32_t i) { return c.i < i; }) -
+                         [](const PairEntry& c, std::int32_t i) { return c.i < i; }) -
         old_pairs_.begin());
     std::size_t out = block.first_pair;
     for (std::int32_t i = first_i; i < last_i; ++i) {
       const std::size_t a_end = block.start[static_cast<std::size_t>(i - first_i) + 1];
       for (std::size_t a = block.start[static_cast<std::size_t>(i - first_i)]; a < a_end; ++a) {
         const std::int32_t j = block.candidates[a];
-        PairContact<dim> entry;
-        entry.i = i;
-        entry.j = j;
+        ContactHistory<dim> history;
         while (old_cursor < old_pairs_.size() &&
                (old_pairs_[old_cursor].i < i || (old_pairs_[old_cursor].i == i && old_pairs_[old_cursor].j < j))) {
           ++old_cursor;
         }
         if (old_cursor < old_pairs_.size() && old_pairs_[old_cursor].i == i && old_pairs_[old_cursor].j == j) {
-          entry.normal_force = old_pairs_[old_cursor].normal_force;
-          entry.shear = old_pairs_[old_cursor].shear;
+          history = old_histories_[old_cursor];
         }
-        pairs[out++] = entry;
+        pairs[out] = PairEntry{i, j};
+        histories[out++] = history;
       }
     }
   };
@@ -163,7 +164,9 @@ void NeighbourList<dim>::rebuild(const std::vector<Vec>& position, const std::ve
     total_pairs += block.candidates.size();
   }
   if (pairs.capacity() < total_pairs) pairs.reserve(total_pairs + total_pairs / 16);
+  if (histories.capacity() < total_pairs) histories.reserve(total_pairs + total_pairs / 16);
   pairs.resize(total_pairs);
+  histories.resize(total_pairs);
 #pragma omp parallel for schedule(static) num_threads(block_count) if (block_count > 1)
   for (int b = 0; b < block_count; ++b) fill_pairs(blocks_[static_cast<std::size_t>(b)], block_first(b), block_first(b + 1));
 }

@@ -3,7 +3,7 @@
 // of size >= 2 r_max + skin, and each pair closer than r_i + r_j + skin becomes a
 // list entry. Entries are ordered by (i, j), so the order in which contact
 // forces are summed depends only on which pairs touch, not on when the list
-// was built. Shear histories of pairs that stay in the list carry over.
+// was built. Contact histories of pairs that stay in the list carry over.
 
 #include <cstdint>
 #include <vector>
@@ -18,15 +18,17 @@ class NeighbourList {
  public:
   using Vec = typename Dimension<dim>::Vec;
 
-  // Rebuilds `pairs` for the given particles; the histories of entries of the
-  // old `pairs` that are still in range are kept. No allocation once the
+  // Rebuilds `pairs` for the given particles, and `histories` beside it (one
+  // per entry); the histories of entries of the old `pairs` that are still in
+  // range are kept. No allocation once the
   // buffers have grown to size. With period_z > 0 (3D) space repeats along z
   // with that period: positions must lie in [0, period_z), distances are
   // taken to the nearest image.
   // With threads > 1 the search runs on that many threads, each over a
   // contiguous block of i; the list is the same for any thread count.
   void rebuild(const std::vector<Vec>& position, const std::vector<double>& radius, double skin,
-               std::vector<PairContact<dim>>& pairs, double period_z = 0.0, int threads = 1);
+               std::vector<PairEntry>& pairs, std::vector<ContactHistory<dim>>& histories, double period_z = 0.0,
+               int threads = 1);
 
  private:
   std::vector<std::int32_t> cell_start_;     // CSR over cells: first particle of each cell
@@ -40,7 +42,8 @@ class NeighbourList {
     std::size_t first_pair = 0;      // where the block's entries begin in the list
   };
   std::vector<Block> blocks_;
-  std::vector<PairContact<dim>> old_pairs_;
+  std::vector<PairEntry> old_pairs_;
+  std::vector<ContactHistory<dim>> old_histories_;
 };
 
 extern template class NeighbourList<2>;

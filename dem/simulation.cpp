@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <numeric>
 #include <cmath>
 #include <limits>
 #include <omp.h>
@@ -209,12 +210,40 @@ void Simulation<dim>::derive_particle_constants() {
 // ---------------------------------------------------------------------------
 // Neighbour lists
 
+namespace {
+// a[q] = old a[order[q]] and b[q] = old b[order[q]] for every q, in place:
+// each cycle of the permutation is followed once (order is used up).
+template <typename A, typename B>
+void permute_in_place(std::vector<std::int32_t>& order, std::vector<A>& a, std::vector<B>& b) {
+  for (std::size_t start = 0; start < order.size(); ++start) {
+    if (order[start] < 0) continue;  // moved with an earlier cycle
+    const A first_a = a[start];
+    const B first_b = b[start];
+    std::size_t q = start;
+    while (true) {
+      const auto from = static_cast<std::size_t>(order[q]);
+      order[q] = -1;
+      if (from == start) {
+        a[q] = first_a;
+        b[q] = first_b;
+        break;
+      }
+      a[q] = a[from];
+      b[q] = b[from];
+      q = from;
+    }
+  }
+}
+}  // namespace
+
 template <int dim>
 void Simulation<dim>::rebuild_neighbours() {
   const auto& x = particles_.position;
   const auto& radius = particles_.radius;
   const double skin = settings_.skin;
-  neighbour_list_.rebuild(x, radius, skin, pairs_, settings_.period_z, settings_.threads);
+  neighbour_list_.rebuild(x, radius, skin, pairs_, pair_histories_, settings_.period_z, settings_.threads);
+  pair_touched_.resize(pairs_.size());
+  for (std::size_t k = 0; k < pairs_.size(); ++k) pair_touched_[k] = pair_histories_[k].normal_force >= 0.0;
 
   // Wall candidates, ordered by (particle, wall); histories carry over.
   old_wall_contacts_.swap(wall_contacts_);
@@ -299,7 +328,7 @@ void Simulation<dim>::split_into_shares(std::size_t shares) {
   for (std::size_t p = 0; p < n; ++p) {
     std::int64_t cost = 10 + 20 * static_cast<std::int64_t>(wall_start_[p + 1] - wall_start_[p]);
     for (auto k = static_cast<std::size_t>(as_i_start_[p]); k < static_cast<std::size_t>(as_i_start_[p + 1]); ++k) {
-      cost += pairs_[k].normal_force >= 0.0 ? 16 : 3;
+      cost += pair_touched_[k] != 0 ? 16 : 3;
     }
     particle_cost_[p] = static_cast<double>(cost);
     total += particle_cost_[p];
@@ -399,7 +428,7 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
   constexpr bool to_slots = pass == PairPass::crossing_slots;
   // Whether a list entry may cross into another share (and must be looked up in the slots).
   constexpr bool may_cross = pass == PairPass::share_block;
-  const auto crosses = [particle_end](const PairContact<dim>& c) {
+  const auto crosses = [particle_end](const PairEntry& c) {
     return may_cross && static_cast<std::size_t>(c.j) >= particle_end;
   };
   using Lanes = PairLanes<dim>;
@@ -409,7 +438,9 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
   const Spin* w = particles_.spin.data();
   const double* radius = particles_.radius.data();
   const double* inverse_mass = inverse_mass_.data();
-  PairContact<dim>* pairs = pairs_.data();
+  const PairEntry* pairs = pairs_.data();
+  ContactHistory<dim>* histories = pair_histories_.data();
+  std::uint8_t* touched = pair_touched_.data();
   PairResult* results = pair_results_.data();
   PairSums* sums = pair_sums_.data();
   const std::int32_t* cross_pairs = cross_pairs_.data();
@@ -418,19 +449,19 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
 
   Lanes lanes;
   std::size_t entry[chunk];  // the list entry of each lane
-  const auto separation = [&](const PairContact<dim>& c) {
+  const auto separation = [&](const PairEntry& c) {
     Vec d = x[c.j] - x[c.i];
     if constexpr (dim == 3) d.z() = nearest_image_z(d.z(), period_z);
     return d;
   };
   // Lane m from list entry entry[m], whose separation and radii are already in place.
   const auto gather = [&](std::size_t m) {
-    const PairContact<dim>& c = pairs[entry[m]];
+    const PairEntry& c = pairs[entry[m]];
     const auto i = static_cast<std::size_t>(c.i), j = static_cast<std::size_t>(c.j);
     Lanes::put(lanes.velocity, m, v[i] - v[j]);
     Lanes::put_spin(lanes.spin_i, m, w[i]);
     Lanes::put_spin(lanes.spin_j, m, w[j]);
-    Lanes::put(lanes.shear, m, c.shear);
+    Lanes::put(lanes.shear, m, histories[entry[m]].shear);
     lanes.inverse_mass_sum[m] = inverse_mass[i] + inverse_mass[j];
   };
   const auto run_law = [&](std::size_t count) {
@@ -442,23 +473,26 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
   };
   // The entry's new history; false if its bodies are apart.
   const auto store_history = [&](std::size_t m) {
-    PairContact<dim>& c = pairs[entry[m]];
-    c.normal_force = lanes.normal_force[m];
-    c.shear = Lanes::get(lanes.shear_history, m);
-    return c.normal_force >= 0.0;
+    ContactHistory<dim>& h = histories[entry[m]];
+    h.normal_force = lanes.normal_force[m];
+    h.shear = Lanes::get(lanes.shear_history, m);
+    const bool touching = h.normal_force >= 0.0;
+    touched[entry[m]] = touching;
+    return touching;
   };
 
   // Entry c's separation and radii into lane m, and whether it goes through
   // the law: its bodies touch, or touched at the last step (the law then
   // opens the contact). The others are apart and were: nothing changes for
   // them, and the next entry takes lane m.
-  const auto stage = [&](std::size_t m, const PairContact<dim>& c) {
+  const auto stage = [&](std::size_t m, std::size_t k) {
+    const PairEntry& c = pairs[k];
     const Vec d = separation(c);
     const double ri = radius[c.i], rj = radius[c.j], reach = ri + rj;
     Lanes::put(lanes.separation, m, d);
     lanes.radius_i[m] = ri;
     lanes.radius_j[m] = rj;
-    return (d.squaredNorm() < reach * reach) | (c.normal_force >= 0.0);  // "|": no branch
+    return (d.squaredNorm() < reach * reach) | (touched[k] != 0);  // "|": no branch
   };
 
   if constexpr (to_slots) {  // [begin, end) are slots of crossing pairs
@@ -469,7 +503,7 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
       for (std::size_t at = first; at < last; ++at) {
         entry[count] = static_cast<std::size_t>(cross_pairs[at]);
         slot_of[count] = at;
-        count += stage(count, pairs[entry[count]]);
+        count += stage(count, entry[count]);
       }
       for (std::size_t m = 0; m < count; ++m) gather(m);
       run_law(count);
@@ -494,10 +528,9 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
     // 1. The entries that touch or did (their separation and radii into the lanes).
     std::size_t count = 0;
     for (std::size_t k = first; k < last; ++k) {
-      const PairContact<dim>& c = pairs[k];
       entry[count] = k;
       // A crossing pair always takes a lane: its slot is read at its place in the list.
-      count += crosses(c) || stage(count, c);
+      count += crosses(pairs[k]) || stage(count, k);
     }
     // 2. The law, lane by lane.
     for (std::size_t m = 0; m < count; ++m) {
@@ -510,12 +543,12 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
     run_law(count);
     // 3. The forces, in list order.
     for (std::size_t m = 0; m < count; ++m) {
-      const PairContact<dim>& c = pairs[entry[m]];
+      const PairEntry& c = pairs[entry[m]];
       PairSums& sums_i = sums[c.i];
       if (crosses(c)) {
         // A crossing pair, evaluated in the first pass: its i side.
         const PairResult& r = results[slot++];
-        if (c.normal_force < 0.0) continue;
+        if (touched[entry[m]] == 0) continue;
         sums_i.force += r.force;
         sums_i.torque += r.torque_i;
         ++sums_i.contacts;
@@ -543,13 +576,13 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
 // [first, last)), into those particles' accumulators: by j, then ascending i.
 template <int dim>
 void Simulation<dim>::gather_incoming(std::size_t first, std::size_t last) {
-  const PairContact<dim>* pairs = pairs_.data();
+  const std::uint8_t* touched = pair_touched_.data();
   const std::int32_t* cross_pairs = cross_pairs_.data();
   const PairResult* results = pair_results_.data();
   PairSums* sums = pair_sums_.data();
   for (std::size_t a = first; a < last; ++a) {
     const Incoming& in = incoming_[a];
-    if (pairs[cross_pairs[in.slot]].normal_force < 0.0) continue;
+    if (touched[cross_pairs[in.slot]] == 0) continue;
     const PairResult& r = results[in.slot];
     PairSums& into = sums[in.particle];
     into.force -= r.force;
@@ -769,19 +802,31 @@ void Simulation<dim>::sort_particles() {
   Sort::permute(p.id, order, scratch_id_);
   derive_particle_constants();  // in the new order, as restore() computes them
 
-  // Histories to the new indices, i < j (the shear force is stored on i), in (i, j) order.
-  std::erase_if(pairs_, [](const PairContact<dim>& c) { return c.normal_force < 0.0; });
-  for (PairContact<dim>& c : pairs_) {
-    c.i = new_index_[static_cast<std::size_t>(c.i)];
-    c.j = new_index_[static_cast<std::size_t>(c.j)];
+  // Histories to the new indices, i < j (the shear force is stored on i), in
+  // (i, j) order: the touching entries, renumbered, then sorted in place (a
+  // sorted copy of the list would add to the peak memory).
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    if (pair_touched_[k] == 0) continue;
+    PairEntry c{new_index_[static_cast<std::size_t>(pairs_[k].i)], new_index_[static_cast<std::size_t>(pairs_[k].j)]};
+    ContactHistory<dim> h = pair_histories_[k];
     if (c.i > c.j) {
       std::swap(c.i, c.j);
-      c.shear = -c.shear;
+      h.shear = -h.shear;
     }
+    pairs_[kept] = c;
+    pair_histories_[kept] = h;
+    ++kept;
   }
-  std::sort(pairs_.begin(), pairs_.end(), [](const PairContact<dim>& a, const PairContact<dim>& b) {
-    return a.i < b.i || (a.i == b.i && a.j < b.j);
+  pairs_.resize(kept);
+  pair_histories_.resize(kept);
+  pair_order_.resize(kept);
+  std::iota(pair_order_.begin(), pair_order_.end(), 0);
+  std::sort(pair_order_.begin(), pair_order_.end(), [this](std::int32_t a, std::int32_t b) {
+    const PairEntry &pa = pairs_[static_cast<std::size_t>(a)], &pb = pairs_[static_cast<std::size_t>(b)];
+    return pa.i < pb.i || (pa.i == pb.i && pa.j < pb.j);
   });
+  permute_in_place(pair_order_, pairs_, pair_histories_);
   std::erase_if(wall_contacts_, [](const WallContact<dim>& c) { return c.normal_force < 0.0; });
   for (WallContact<dim>& c : wall_contacts_) c.particle = new_index_[static_cast<std::size_t>(c.particle)];
   std::sort(wall_contacts_.begin(), wall_contacts_.end(), [](const WallContact<dim>& a, const WallContact<dim>& b) {
@@ -859,9 +904,9 @@ template <int dim>
 void Simulation<dim>::measure_balance(double unbalanced_sum) {
   double contact_sum = 0.0;
   std::size_t contacts = 0;
-  for (const auto& c : pairs_) {
-    if (c.normal_force < 0.0) continue;
-    contact_sum += std::sqrt(c.normal_force * c.normal_force + c.shear.squaredNorm());
+  for (const auto& h : pair_histories_) {
+    if (h.normal_force < 0.0) continue;
+    contact_sum += std::sqrt(h.normal_force * h.normal_force + h.shear.squaredNorm());
     ++contacts;
   }
   for (const auto& c : wall_contacts_) {
@@ -966,7 +1011,7 @@ double Simulation<dim>::kinetic_energy() const {
 template <int dim>
 std::size_t Simulation<dim>::contact_count() const {
   std::size_t count = 0;
-  for (const auto& c : pairs_) count += c.normal_force >= 0.0;
+  for (const auto& h : pair_histories_) count += h.normal_force >= 0.0;
   for (const auto& c : wall_contacts_) count += c.normal_force >= 0.0;
   return count;
 }
@@ -976,8 +1021,10 @@ std::vector<ContactRecord<dim>> Simulation<dim>::contacts() const {
   std::vector<ContactRecord<dim>> records;
   const auto& x = particles_.position;
   const auto& radius = particles_.radius;
-  for (const auto& c : pairs_) {
-    if (c.normal_force < 0.0) continue;
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const PairEntry& c = pairs_[k];
+    const ContactHistory<dim>& h = pair_histories_[k];
+    if (h.normal_force < 0.0) continue;
     ContactRecord<dim> r;
     r.id_i = particles_.id[c.i];
     r.id_j_or_wall = particles_.id[c.j];
@@ -986,8 +1033,8 @@ std::vector<ContactRecord<dim>> Simulation<dim>::contacts() const {
     r.normal = distance > 0.0 ? Vec(d / distance) : Vec(Vec::UnitX());
     const double overlap = radius[c.i] + radius[c.j] - distance;
     r.contact_point = x[c.i] + (radius[c.i] - 0.5 * overlap) * r.normal;
-    r.normal_force = c.normal_force;
-    r.shear_force = c.shear;
+    r.normal_force = h.normal_force;
+    r.shear_force = h.shear;
     records.push_back(r);
   }
   for (const auto& c : wall_contacts_) {
@@ -1112,9 +1159,11 @@ template <int dim>
 SimulationState<dim> Simulation<dim>::snapshot() const {
   SimulationState<dim> state;
   state.particles = particles_;
-  for (const auto& c : pairs_) {
-    if (c.normal_force < 0.0) continue;
-    state.pair_histories.push_back({particles_.id[c.i], particles_.id[c.j], c.normal_force, c.shear});
+  for (std::size_t k = 0; k < pairs_.size(); ++k) {
+    const PairEntry& c = pairs_[k];
+    const ContactHistory<dim>& h = pair_histories_[k];
+    if (h.normal_force < 0.0) continue;
+    state.pair_histories.push_back({particles_.id[c.i], particles_.id[c.j], h.normal_force, h.shear});
   }
   for (const auto& c : wall_contacts_) {
     // A wall that vanished this cycle drops its contacts at the next build (a restored run builds without it).
@@ -1156,6 +1205,7 @@ void Simulation<dim>::restore(const SimulationState<dim>& state) {
   derive_particle_constants();
   place_wall_sets(time_);  // the closed form gives the checkpoint's positions and active flags again
   pairs_.clear();
+  pair_histories_.clear();
   wall_contacts_.clear();
   wrap_periodic_positions();
   rebuild_neighbours();
@@ -1182,8 +1232,9 @@ void Simulation<dim>::restore(const SimulationState<dim>& state) {
                                            "of the restored positions: the checkpoint is inconsistent.",
                                            h.id_i, h.id_j));
     }
-    at->normal_force = h.normal_force;
-    at->shear = h.shear;
+    const auto k = static_cast<std::size_t>(at - pairs_.begin());
+    pair_histories_[k] = {h.normal_force, h.shear};
+    pair_touched_[k] = h.normal_force >= 0.0;
   }
   for (const auto& h : state.wall_histories) {
     const std::int32_t p = lookup(index_of, h.id, "particle"), w = lookup(wall_of, h.wall, "wall");

@@ -176,7 +176,14 @@ class Simulation {
 
   // Neighbour lists and contact histories.
   NeighbourList<dim> neighbour_list_;
-  std::vector<PairContact<dim>> pairs_;
+  // The list entries and, beside them, their histories and whether their
+  // bodies touched at the last step (pair_touched_[k] is
+  // pair_histories_[k].normal_force >= 0: the step tests it for every entry,
+  // and reads a history only where it is set or the bodies touch now).
+  std::vector<PairEntry> pairs_;
+  std::vector<ContactHistory<dim>> pair_histories_;
+  std::vector<std::uint8_t> pair_touched_;
+  std::vector<std::int32_t> pair_order_;  // sort_particles' scratch
   std::vector<WallContact<dim>> wall_contacts_;
   std::vector<WallContact<dim>> old_wall_contacts_;
   struct EdgeCandidate {
@@ -225,10 +232,12 @@ class Simulation {
   std::vector<double> unbalanced_;  // |F_unbalanced| per particle, on measuring cycles
   // Per particle, what the pair passes add up and the integrator empties: the
   // contact force and torque, and the touching pairs (the stiffness sums for
-  // the critical step are this count times the law's, plus the walls'). One
-  // record of a cache line (half of one in 2D): the pair loop adds into
-  // particles j that lie scattered in memory, one line each.
-  struct alignas(dim == 3 ? 64 : 32) PairSums {
+  // the critical step are this count times the law's, plus the walls').
+  // Packed, not one record to a cache line: a step's j lie within two planes
+  // of cells of i, so the whole array streams through the cache once a step
+  // and its bytes, not its lines, are what the step pays for (56 bytes in 3D
+  // ran faster than 64).
+  struct PairSums {
     Vec force = Vec::Zero();
     Spin torque = Dimension<dim>::zero_spin();
     std::int32_t contacts = 0;

@@ -59,9 +59,11 @@ TEST(NeighbourList, HoldsExactlyThePairsInRangeForAnyThreadCount) {
     ASSERT_GT(expected.size(), 3000u);  // a real test: thousands of entries
     for (const int threads : {1, 2, 3}) {
       NeighbourList<3> list;
-      std::vector<PairContact<3>> pairs;
-      list.rebuild(c.position, c.radius, skin, pairs, period_z, threads);
+      std::vector<PairEntry> pairs;
+      std::vector<ContactHistory<3>> histories;
+      list.rebuild(c.position, c.radius, skin, pairs, histories, period_z, threads);
       ASSERT_EQ(pairs.size(), expected.size()) << threads << " threads, period " << period_z;
+      ASSERT_EQ(histories.size(), pairs.size());
       for (std::size_t k = 0; k < pairs.size(); ++k) {
         ASSERT_EQ(pairs[k].i, expected[k].first) << k;  // (i, j) order, i < j
         ASSERT_EQ(pairs[k].j, expected[k].second) << k;
@@ -74,29 +76,33 @@ TEST(NeighbourList, CarriesHistoriesOverAtARebuildOnAnyThreadCount) {
   const Cloud c = random_cloud(800, 11, 4.0);
   for (const int threads : {1, 3}) {
     NeighbourList<3> list;
-    std::vector<PairContact<3>> pairs;
-    list.rebuild(c.position, c.radius, 0.05, pairs, 0.0, threads);
+    std::vector<PairEntry> pairs;
+    std::vector<ContactHistory<3>> histories;
+    list.rebuild(c.position, c.radius, 0.05, pairs, histories, 0.0, threads);
     // Mark every third entry with a history of its own.
     for (std::size_t k = 0; k < pairs.size(); k += 3) {
-      pairs[k].normal_force = static_cast<double>(k);
-      pairs[k].shear = Vec3(1.0, 2.0, static_cast<double>(k));
+      histories[k].normal_force = static_cast<double>(k);
+      histories[k].shear = Vec3(1.0, 2.0, static_cast<double>(k));
     }
-    const std::vector<PairContact<3>> before = pairs;
+    const std::vector<PairEntry> pairs_before = pairs;
+    const std::vector<ContactHistory<3>> histories_before = histories;
     // A larger skin keeps every old entry and adds new ones.
-    list.rebuild(c.position, c.radius, 0.1, pairs, 0.0, threads);
-    ASSERT_GT(pairs.size(), before.size());
+    list.rebuild(c.position, c.radius, 0.1, pairs, histories, 0.0, threads);
+    ASSERT_GT(pairs.size(), pairs_before.size());
+    ASSERT_EQ(histories.size(), pairs.size());
     std::size_t at = 0, carried = 0;
-    for (const PairContact<3>& old : before) {
+    for (std::size_t k = 0; k < pairs_before.size(); ++k) {
+      const PairEntry& old = pairs_before[k];
       while (pairs[at].i != old.i || pairs[at].j != old.j) {
-        EXPECT_EQ(pairs[at].normal_force, open_contact);  // a new entry: no history
+        EXPECT_EQ(histories[at].normal_force, open_contact);  // a new entry: no history
         ++at;
       }
-      EXPECT_EQ(pairs[at].normal_force, old.normal_force);
-      EXPECT_EQ(pairs[at].shear, old.shear);
-      carried += old.normal_force >= 0.0;
+      EXPECT_EQ(histories[at].normal_force, histories_before[k].normal_force);
+      EXPECT_EQ(histories[at].shear, histories_before[k].shear);
+      carried += histories_before[k].normal_force >= 0.0;
       ++at;
     }
-    EXPECT_EQ(carried, (before.size() + 2) / 3);
+    EXPECT_EQ(carried, (pairs_before.size() + 2) / 3);
   }
 }
 
