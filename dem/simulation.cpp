@@ -242,6 +242,7 @@ void Simulation<dim>::rebuild_neighbours() {
   const auto& radius = particles_.radius;
   const double skin = settings_.skin;
   neighbour_list_.rebuild(x, radius, skin, pairs_, pair_histories_, settings_.period_z, settings_.threads);
+  ++neighbour_builds_;
   pair_touched_.resize(pairs_.size());
   for (std::size_t k = 0; k < pairs_.size(); ++k) pair_touched_[k] = pair_histories_[k].normal_force >= 0.0;
 
@@ -288,10 +289,18 @@ void Simulation<dim>::rebuild_neighbours() {
   build_gather_index();
   position_at_build_.resize(x.size());
   build_rounding_ = 0.0;
+  double extent = 0.0;
   for (std::size_t p = 0; p < x.size(); ++p) {
     position_at_build_[p] = x[p].template cast<float>();
     build_rounding_ = std::max(build_rounding_, (x[p] - position_at_build_[p].template cast<double>()).norm());
+    extent = std::max(extent, x[p].cwiseAbs().maxCoeff());
   }
+  // x + dt v rounds each coordinate by half an ulp of x; allow 4 ulps of the
+  // farthest coordinate (twice the extent: a particle may travel) per step.
+  position_rounding_ = 8.0 * std::numeric_limits<double>::epsilon() * std::sqrt(double(dim)) * 2.0 * extent;
+  // (The last step's move is kept: the next steps move about as much.)
+  move_bound_ = build_rounding_;
+  test_moves_ = !(move_bound_ + 2.0 * last_move_increment_ < move_limit());
   wall_offset_since_build_.assign(walls_.size(), Vec::Zero());
   rebuild_due_ = false;
 }
@@ -610,8 +619,9 @@ void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, b
   const double alpha = settings_.local_damping;
   const double dt = dt_;
   // (A limit below zero: every particle counts as moved far; the lists are rebuilt each step.)
-  const double limit = 0.5 * settings_.skin - build_rounding_;
+  const double limit = move_limit();
   const double limit2 = limit > 0.0 ? limit * limit : -1.0;
+  const bool test_moves = test_moves_;
   [[maybe_unused]] const double period_z = settings_.period_z;  // 3D only
   const ContactLaw& law = settings_.particle_law;
   const ContactLaw& wall_law = settings_.wall_law;
@@ -670,14 +680,24 @@ void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, b
       if (period_z > 0.0) {
         if (x[p].z() < 0.0) {
           x[p].z() += period_z;
+          moved_far = true;  // by a period
         } else if (x[p].z() >= period_z) {
           x[p].z() -= period_z;
+          moved_far = true;
         }
       }
     }
 
-    // Not "> limit": a NaN position must count as moved far (a wrapped one does too).
-    moved_far |= !((x[p] - x_build[p].template cast<double>()).squaredNorm() <= limit2);
+    // Not "< infinity" or "> limit": a NaN must count as moved far (the step
+    // then looks at every particle, and reports it).
+    const double speed2 = v[p].squaredNorm();
+    moved_far |= !(speed2 < std::numeric_limits<double>::infinity());
+    m.max_speed2 = std::max(m.max_speed2, speed2);
+    if (test_moves) {
+      const double moved2 = (x[p] - x_build[p].template cast<double>()).squaredNorm();
+      moved_far |= !(moved2 <= limit2);
+      m.max_moved2 = std::max(m.max_moved2, moved2);
+    }
 
     // 1 / (critical step)^2 of this particle with its current contacts.
     if (k[0] > 0.0) {
@@ -757,6 +777,8 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
       const StepMeasures& local = share_measures_[t];
       moved_far = moved_far || share_moved_[t] != 0;
       m.max_rate = std::max(m.max_rate, local.max_rate);
+      m.max_speed2 = std::max(m.max_speed2, local.max_speed2);
+      m.max_moved2 = std::max(m.max_moved2, local.max_moved2);
       if (local.max_contact_rate > m.max_contact_rate) {
         m.max_contact_rate = local.max_contact_rate;
         m.critical_particle = local.critical_particle;
@@ -767,7 +789,41 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
     for (std::size_t p = 0; p < n; ++p) m.unbalanced_sum += unbalanced_[p];  // fixed order
   }
   moved_far_ = moved_far;
+  bound_the_moves(m);
   return m;
+}
+
+// After a step: the bound on every particle's move since the list build (see
+// move_bound_), and whether the next step tests the moves. Where the bound
+// passed the limit in a step that did not test, the moves are tested here, so
+// that no step that moved a particle half a skin goes unseen.
+template <int dim>
+void Simulation<dim>::bound_the_moves(const StepMeasures& m) {
+  const double limit = move_limit();
+  last_move_increment_ = dt_ * std::sqrt(m.max_speed2) * (1.0 + 1e-12) + position_rounding_;
+  if (test_moves_) {
+    move_bound_ = std::sqrt(m.max_moved2) * (1.0 + 1e-12);
+  } else {
+    move_bound_ += last_move_increment_;
+    if (!(move_bound_ < limit)) test_moves_now();
+  }
+  test_moves_ = !(move_bound_ + 2.0 * last_move_increment_ < limit);
+}
+
+template <int dim>
+void Simulation<dim>::test_moves_now() {
+  const double limit = move_limit();
+  const double limit2 = limit > 0.0 ? limit * limit : -1.0;
+  const auto& x = particles_.position;
+  double max_moved2 = 0.0;
+  bool moved_far = false;
+  for (std::size_t p = 0; p < x.size(); ++p) {
+    const double moved2 = (x[p] - position_at_build_[p].template cast<double>()).squaredNorm();
+    moved_far |= !(moved2 <= limit2);
+    max_moved2 = std::max(max_moved2, moved2);
+  }
+  moved_far_ = moved_far_ || moved_far;
+  move_bound_ = std::sqrt(max_moved2) * (1.0 + 1e-12);
 }
 
 // Reorders the particles by their neighbour cells (SpatialSort, in

@@ -64,6 +64,7 @@ class Simulation {
 
   double time() const { return time_; }
   long cycle() const { return cycle_; }
+  long neighbour_builds() const { return neighbour_builds_; }  // list builds so far (LAMMPS: "Neighbor list builds")
   double dt() const { return dt_; }  // the step the next cycle takes
   EndReason end_reason() const { return end_reason_; }
   const Balance& balance() const { return balance_; }
@@ -137,6 +138,8 @@ class Simulation {
     double max_contact_rate = 0.0;
     std::int32_t critical_particle = -1;
     double unbalanced_sum = 0.0;
+    double max_speed2 = 0.0;  // the largest |v|^2 after the step
+    double max_moved2 = 0.0;  // the largest |x - x_build|^2 after the step, where the step tested it
   };
   // The pair passes of a step: with one share, the whole list; with several,
   // the pairs that cross between shares into slots, then each share's block.
@@ -148,6 +151,7 @@ class Simulation {
                            Integrate&& integrate_upto);
   void gather_incoming(std::size_t first, std::size_t last);
   void gather_and_integrate(std::size_t begin, std::size_t end, bool measure, StepMeasures& m, bool& moved_far);
+  void test_moves_now();
   StepMeasures forces_and_integrate(bool measure);
   void sort_particles();
   void check_leaks(bool full) const;
@@ -197,8 +201,21 @@ class Simulation {
   // that moved half a skin.
   std::vector<Eigen::Matrix<float, dim, 1>> position_at_build_;
   double build_rounding_ = 0.0;
+  // The moved-far test reads position_at_build_ only on steps where a move
+  // of half a skin is possible: move_bound_ bounds every |x - x_build| from
+  // above (the largest measured at the last test, plus each step's largest
+  // |v| dt since), and the step tests when the bound, with two more steps
+  // like the last, reaches the limit. The lists are rebuilt on the same
+  // steps as with a test every step.
+  double move_bound_ = 0.0;
+  double last_move_increment_ = 0.0;
+  double position_rounding_ = 0.0;  // what rounding may add to a step's move, at most
+  bool test_moves_ = true;
+  double move_limit() const { return 0.5 * settings_.skin - build_rounding_; }
+  void bound_the_moves(const StepMeasures& m);
   std::vector<Vec> wall_offset_since_build_;
   mutable bool rebuild_due_ = true;
+  long neighbour_builds_ = 0;
 
   // Per particle: its first pair as i and its first wall contact (CSR over the lists).
   std::vector<std::int32_t> as_i_start_, wall_start_;
