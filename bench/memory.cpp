@@ -180,9 +180,11 @@ int main(int argc, char** argv) {
     done += cycles;
   }
   const long step_allocations = allocations.load() - allocations_before;
-  const double rss = peak_rss_mib();  // before contacts() below builds its records
-  std::size_t pair_contacts = 0, wall_contacts = 0;
-  for (const auto& c : simulation.contacts()) (c.wall ? wall_contacts : pair_contacts) += 1;
+  // Counted, not listed: contacts() would build a record per contact, more
+  // memory than the solver's own and none of it the solver's.
+  const std::size_t pair_contacts = simulation.pair_contact_count();
+  const std::size_t wall_contacts = simulation.contact_count() - pair_contacts;
+  const double rss = peak_rss_mib();
   fmt::print("contacts: {} particle-particle ({:.2f} per sphere), {} particle-wall\n", pair_contacts,
              2.0 * static_cast<double>(pair_contacts) / static_cast<double>(count), wall_contacts);
   if (done > 0) {

@@ -1065,9 +1065,15 @@ double Simulation<dim>::kinetic_energy() const {
 }
 
 template <int dim>
-std::size_t Simulation<dim>::contact_count() const {
+std::size_t Simulation<dim>::pair_contact_count() const {
   std::size_t count = 0;
   for (const auto& h : pair_histories_) count += h.normal_force >= 0.0;
+  return count;
+}
+
+template <int dim>
+std::size_t Simulation<dim>::contact_count() const {
+  std::size_t count = pair_contact_count();
   for (const auto& c : wall_contacts_) count += c.normal_force >= 0.0;
   return count;
 }

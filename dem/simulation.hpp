@@ -76,7 +76,8 @@ class Simulation {
   // Touching contacts (geometry from the current positions, forces from the
   // last force pass).
   std::vector<ContactRecord<dim>> contacts() const;
-  std::size_t contact_count() const;
+  std::size_t contact_count() const;       // touching pairs and particle-wall contacts
+  std::size_t pair_contact_count() const;  // touching pairs only
   // The critical step (no safety factor) of the current contacts: the
   // smallest over particles of sqrt(m / sum k) and sqrt(I / sum k_s R^2); a
   // particle without contacts counts with one contact of the stiffest law.
