@@ -1,9 +1,10 @@
 #pragma once
 // The per-pair records the force loop walks, one per Verlet-list entry, in
 // two arrays: the pair itself (read every step, written only at a rebuild)
-// and its contact history (read and written only where the bodies touch or
-// touched). Split so that the step streams 8 bytes for an entry whose bodies
-// are apart, not the whole record, and writes back only the histories.
+// and its contact history (which a step reads and writes only where the
+// bodies touch or touched; a byte per entry, beside them, says which). Split
+// so that a step streams 9 bytes for an entry whose bodies are apart, not the
+// whole record, and writes back only the histories it changed.
 // Entries whose bodies do not touch carry no history (normal_force =
 // open_contact, shear zero).
 

@@ -290,16 +290,21 @@ void Simulation<dim>::rebuild_neighbours() {
   position_at_build_.resize(x.size());
   build_rounding_ = 0.0;
   double extent = 0.0;
+  bool finite = true;
   for (std::size_t p = 0; p < x.size(); ++p) {
     position_at_build_[p] = x[p].template cast<float>();
     build_rounding_ = std::max(build_rounding_, (x[p] - position_at_build_[p].template cast<double>()).norm());
     extent = std::max(extent, x[p].cwiseAbs().maxCoeff());
+    finite = finite && x[p].allFinite();
   }
-  // x + dt v rounds each coordinate by half an ulp of x; allow 4 ulps of the
-  // farthest coordinate (twice the extent: a particle may travel) per step.
-  position_rounding_ = 8.0 * std::numeric_limits<double>::epsilon() * std::sqrt(double(dim)) * 2.0 * extent;
-  // (The last step's move is kept: the next steps move about as much.)
-  move_bound_ = build_rounding_;
+  // x + dt v rounds each coordinate by half an ulp of x: allow 8 ulps of the
+  // farthest coordinate a particle can reach before the next build (the
+  // extent, twice over, plus a skin) per step.
+  position_rounding_ =
+      8.0 * std::numeric_limits<double>::epsilon() * std::sqrt(double(dim)) * (2.0 * extent + settings_.skin);
+  // (The last step's move is kept: the next steps move about as much.) A
+  // position that is not finite is tested at once, and reported.
+  move_bound_ = finite ? build_rounding_ : std::numeric_limits<double>::infinity();
   test_moves_ = !(move_bound_ + 2.0 * last_move_increment_ < move_limit());
   wall_offset_since_build_.assign(walls_.size(), Vec::Zero());
   rebuild_due_ = false;
@@ -421,8 +426,8 @@ void Simulation<dim>::build_gather_index() {
 //      crossing pair's slot into i, at its place in the list), then its
 //      particles add their wall contacts and integrate.
 // So every particle adds its pair forces in the one-thread order: pairs
-// (k, p) by ascending k, then pairs (p, k) by ascending k. Reductions are a
-// minimum and an "or", combined in share order; the unbalanced force sum for
+// (k, p) by ascending k, then pairs (p, k) by ascending k. Reductions are
+// maxima and an "or", combined in share order; the unbalanced force sum for
 // the equilibrium check is taken serially from per-particle values.
 
 // The list path runs in chunks of PairLanes' capacity, in three passes over
@@ -490,7 +495,7 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
     return touching;
   };
 
-  // Entry c's separation and radii into lane m, and whether it goes through
+  // Entry k's separation and radii into lane m, and whether it goes through
   // the law: its bodies touch, or touched at the last step (the law then
   // opens the contact). The others are apart and were: nothing changes for
   // them, and the next entry takes lane m.
@@ -804,7 +809,7 @@ void Simulation<dim>::bound_the_moves(const StepMeasures& m) {
   if (test_moves_) {
     move_bound_ = std::sqrt(m.max_moved2) * (1.0 + 1e-12);
   } else {
-    move_bound_ += last_move_increment_;
+    move_bound_ = (move_bound_ + last_move_increment_) * (1.0 + 4.0 * std::numeric_limits<double>::epsilon());
     if (!(move_bound_ < limit)) test_moves_now();
   }
   test_moves_ = !(move_bound_ + 2.0 * last_move_increment_ < limit);
@@ -859,8 +864,9 @@ void Simulation<dim>::sort_particles() {
   derive_particle_constants();  // in the new order, as restore() computes them
 
   // Histories to the new indices, i < j (the shear force is stored on i), in
-  // (i, j) order: the touching entries, renumbered, then sorted in place (a
-  // sorted copy of the list would add to the peak memory).
+  // (i, j) order: the touching entries, renumbered, then sorted in place
+  // through a permutation (4 bytes a contact; a sorted copy of the records
+  // would take 36 or 44).
   std::size_t kept = 0;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     if (pair_touched_[k] == 0) continue;
@@ -876,6 +882,7 @@ void Simulation<dim>::sort_particles() {
   }
   pairs_.resize(kept);
   pair_histories_.resize(kept);
+  pair_touched_.assign(kept, 1);
   pair_order_.resize(kept);
   std::iota(pair_order_.begin(), pair_order_.end(), 0);
   std::sort(pair_order_.begin(), pair_order_.end(), [this](std::int32_t a, std::int32_t b) {
@@ -1264,6 +1271,13 @@ void Simulation<dim>::restore(const SimulationState<dim>& state) {
   end_reason_ = state.end_reason;
   balance_ = Balance{};
   validate();
+  for (std::size_t p = 0; p < particles_.size(); ++p) {
+    if (!particles_.position[p].allFinite() || !particles_.velocity[p].allFinite() ||
+        !Dimension<dim>::finite(particles_.spin[p])) {
+      throw std::runtime_error(fmt::format("the checkpoint's particle {} has a non-finite position, velocity or spin: "
+                                           "the checkpoint is damaged.", particles_.id[p]));
+    }
+  }
   derive_particle_constants();
   place_wall_sets(time_);  // the closed form gives the checkpoint's positions and active flags again
   pairs_.clear();
@@ -1298,6 +1312,7 @@ void Simulation<dim>::restore(const SimulationState<dim>& state) {
     pair_histories_[k] = {h.normal_force, h.shear};
     pair_touched_[k] = h.normal_force >= 0.0;
   }
+  build_gather_index();  // the shares cut as the run that wrote the checkpoint cut them, with its contacts
   for (const auto& h : state.wall_histories) {
     const std::int32_t p = lookup(index_of, h.id, "particle"), w = lookup(wall_of, h.wall, "wall");
     const auto at = std::lower_bound(

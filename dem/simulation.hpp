@@ -64,7 +64,10 @@ class Simulation {
 
   double time() const { return time_; }
   long cycle() const { return cycle_; }
-  long neighbour_builds() const { return neighbour_builds_; }  // list builds so far (LAMMPS: "Neighbor list builds")
+  // Neighbour list builds by this object (LAMMPS: "Neighbor list builds"):
+  // at construction, at every rebuild and sort, and at restore(), which does
+  // not carry the count of the run that wrote the checkpoint.
+  long neighbour_builds() const { return neighbour_builds_; }
   double dt() const { return dt_; }  // the step the next cycle takes
   EndReason end_reason() const { return end_reason_; }
   const Balance& balance() const { return balance_; }

@@ -4,6 +4,9 @@
 // x_n = x0 + v0 t_n + a t_n^2 / 2 exactly (a = -g): only round-off remains.
 #include <gtest/gtest.h>
 
+#include <random>
+#include <vector>
+
 #include "dem_test_support.hpp"
 
 namespace diefill::dem {
@@ -45,47 +48,81 @@ TEST(FreeFall, LocalDampingSlowsFreeFallByOneMinusAlpha) {
 }
 
 // The lists are rebuilt after every step that moved a particle more than half
-// a skin from where it was at the last build, and only then (the step reads
+// a skin from where it was at the last build, and only then. The step reads
 // the build positions only where its bound on the moves says such a move is
-// possible). The reference applies that rule to the exact free-fall path.
-long builds_on_the_exact_path(const Vec2& x0, const Vec2& v0, double g, double dt, double half_skin, int cycles) {
-  long builds = 1;  // at the start
-  Vec2 at_build = x0;
-  for (int n = 1; n < cycles; ++n) {  // a build at the start of the step after the move
-    const double t = n * dt;
-    const Vec2 x = x0 + v0 * t + Vec2(0.0, -0.5 * g * t * t);
-    if ((x - at_build).norm() > half_skin) {
+// possible; this checks, after every step, that the builds are exactly the
+// ones the plain rule picks on the solver's own positions (the limit: half a
+// skin less the largest rounding of the single-precision build positions).
+template <int dim>
+void expect_builds_follow_the_rule(Simulation<dim>& sim, int cycles) {
+  using Vec = typename Dimension<dim>::Vec;
+  const double half_skin = 0.5 * sim.settings().skin;
+  std::vector<Vec> at_build;
+  double limit = 0.0;
+  const auto build = [&] {
+    const auto& x = sim.particles().position;
+    at_build.resize(x.size());
+    double rounding = 0.0;
+    for (std::size_t p = 0; p < x.size(); ++p) {
+      at_build[p] = x[p].template cast<float>().template cast<double>();
+      rounding = std::max(rounding, (x[p] - at_build[p]).norm());
+    }
+    limit = half_skin - rounding;
+  };
+  long builds = 1;  // at construction
+  build();
+  for (int n = 1; n <= cycles; ++n) {
+    sim.step();  // rebuilds first where the last step moved a particle far
+    ASSERT_EQ(sim.neighbour_builds(), builds) << "cycle " << n;
+    bool moved_far = false;
+    for (std::size_t p = 0; p < at_build.size(); ++p) {
+      moved_far |= !((sim.particles().position[p] - at_build[p]).squaredNorm() <= limit * limit);
+    }
+    if (moved_far) {
       ++builds;
-      at_build = x;
+      build();
     }
   }
-  return builds;
-}
-
-long builds_in_the_solver(const Vec2& x0, const Vec2& v0, double g, double dt, int cycles) {
-  auto settings = test::plain_settings(1e8, 0.3, dt);
-  settings.gravity = Vec2(0.0, -g);
-  Simulation<2> sim({}, test::one_disk(x0, 0.005, v0 + Vec2(0.0, 0.5 * g * dt)), settings);
-  for (int n = 1; n <= cycles; ++n) sim.step();
-  return sim.neighbour_builds();
 }
 
 TEST(FreeFall, TheListsAreRebuiltAfterEveryHalfSkinOfTravel) {
-  const double dt = 1e-4, g = 9.81, half_skin = 0.5 * test::plain_settings(1e8, 0.3, dt).skin;
-  // A thrown disk that slows, turns and speeds up again (0 to 4.8 m/s): up
-  // 0.46 m, then down 0.68 m.
+  const double dt = 1e-4, g = 9.81;
+  auto settings = test::plain_settings(1e8, 0.3, dt);
+  settings.gravity = Vec2(0.0, -g);
+  // A thrown disk that slows, turns and speeds up again (0 to 4.8 m/s, up
+  // 0.46 m and down 1.2 m): a build every 0.1 to 5 steps, and about 2 500.
   const Vec2 x0(0.0, 1.0), thrown(0.05, 3.0);
-  const long expected = builds_on_the_exact_path(x0, thrown, g, dt, half_skin, 8000);
-  ASSERT_GT(expected, 1000);  // a real test: many builds
-  // The solver's limit is half a skin less the rounding of its single-precision
-  // build positions (~1e-8 m here), and the path is exact to 1e-12 m: a move
-  // that lands within that of the limit may fall either side.
-  EXPECT_NEAR(static_cast<double>(builds_in_the_solver(x0, thrown, g, dt, 8000)), static_cast<double>(expected), 2.0);
-  // A disk that moves two half skins a step, from the first: a build before
-  // every step (the step's bound cannot foresee the first one).
-  const Vec2 fast(0.0, -10.0);
-  EXPECT_EQ(builds_on_the_exact_path(x0, fast, 0.0, dt, half_skin, 500), 500);
-  EXPECT_EQ(builds_in_the_solver(x0, fast, 0.0, dt, 500), 500);
+  Simulation<2> slow({}, test::one_disk(x0, 0.005, thrown + Vec2(0.0, 0.5 * g * dt)), settings);
+  expect_builds_follow_the_rule(slow, 8000);
+  EXPECT_GT(slow.neighbour_builds(), 2000);  // a real test: many builds
+  // Two half skins a step from the first step on: a build before every step
+  // (the step's bound cannot foresee the first one; the test after it does).
+  settings.gravity = Vec2::Zero();
+  Simulation<2> fast({}, test::one_disk(x0, 0.005, Vec2(0.0, -10.0)), settings);
+  expect_builds_follow_the_rule(fast, 500);
+  EXPECT_EQ(fast.neighbour_builds(), 500);
+}
+
+// Many particles at once, on 1 and 2 threads: 40 disks 2 cm apart, thrown
+// at random speeds up to 0.2 m/s, falling (some may collide); the fastest one
+// sets the bound.
+TEST(FreeFall, TheListsAreRebuiltAfterEveryHalfSkinOfTravelOfAnyParticle) {
+  const double dt = 1e-4;
+  auto settings = test::plain_settings(1e5, 0.3, dt);  // soft: a collision stays below the critical step
+  settings.gravity = Vec2(0.0, -9.81);
+  Particles<2> cloud;
+  std::mt19937 gen(17);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int k = 0; k < 40; ++k) {
+    cloud.add(k, Vec2(0.02 * (k % 8), 1.0 + 0.02 * (k / 8)), 0.005, 7800.0, Vec2(0.2 * u(gen), 0.2 * u(gen)));
+  }
+  for (const int threads : {1, 2}) {
+    Simulation<2> sim({}, cloud, settings);
+    sim.set_threads(threads);
+    sim.set_sort_interval(0);  // a sort rebuilds the lists too
+    expect_builds_follow_the_rule(sim, 3000);
+    EXPECT_GT(sim.neighbour_builds(), 500) << threads << " threads";
+  }
 }
 
 }  // namespace

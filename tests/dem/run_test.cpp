@@ -3,6 +3,7 @@
 // stops the run with a message naming the particle, place, edge and cycle.
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <string>
 
 #include "dem/generation.hpp"
@@ -70,6 +71,23 @@ TEST(Run, SnapshotRestoreIsBitIdentical) {
   EXPECT_EQ(straight.time(), resumed.time());
   EXPECT_EQ(straight.dt(), resumed.dt());
   EXPECT_TRUE(straight.snapshot() == resumed.snapshot());
+}
+
+TEST(Run, ACheckpointWithANonFiniteStateIsRefused) {
+  Simulation<2> first = small_bed();
+  for (long n = 0; n < 100; ++n) first.step();
+  SimulationState<2> damaged = first.snapshot();
+  damaged.particles.velocity[7].y() = std::numeric_limits<double>::quiet_NaN();
+  Simulation<2> resumed = small_bed();
+  try {
+    resumed.restore(damaged);
+    FAIL() << "a NaN velocity was restored";
+  } catch (const std::runtime_error& e) {
+    const std::string message = e.what();
+    const std::string id = std::to_string(damaged.particles.id[7]);
+    EXPECT_NE(message.find("particle " + id + " has a non-finite position, velocity or spin"), std::string::npos)
+        << message;
+  }
 }
 
 TEST(Run, SnapshotWithoutRestoreDoesNotChangeTheRun) {
