@@ -111,7 +111,11 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
       throw std::runtime_error("the checkpoint in " + dir.string() + " belongs to another version of study " +
                                study.name + " (its text or --set overrides differ); run without --resume to start afresh.");
     }
-    sim.restore(book.state);
+    try {
+      sim.restore(book.state);
+    } catch (const std::runtime_error& e) {
+      throw std::runtime_error("cannot resume from the checkpoint in " + dir.string() + ": " + e.what());
+    }
   }
   sim.set_threads(options.threads);
   // Samples at the checkpoint's own cycle are taken again in the pass below.

@@ -3,8 +3,9 @@
 # and that each kind of bad input or fault stops it with one clear message, a
 # non-zero exit and no half-written file: a fixed step above critical, a fill
 # region that cannot hold the count, a leak through an open edge, an unwritable
-# output folder, --resume with nothing to resume, and a study needing more memory
-# or disk than the machine has (refused before anything is written).
+# output folder, --resume with nothing to resume or from a damaged checkpoint,
+# and a study needing more memory or disk than the machine has (refused before
+# anything is written).
 set -u
 diefill=$1
 source_dir=$2
@@ -26,6 +27,22 @@ expect_error leak "left the die .* open edge 10" -- \
 touch "$work/a-file"
 expect_error unwritable "$work/a-file/dem" -- dem "$study" --quiet --out "$work/a-file/dem"
 expect_error resume-nothing "no checkpoint to resume from" -- dem "$study" --quiet --out "$work/empty" --resume
+
+# A damaged checkpoint (a NaN velocity) is refused, naming the folder and the
+# particle, and left as it was.
+cp -r "$work/ok" "$work/damaged"
+rm -f "$work/damaged/checkpoint.previous.h5"
+/usr/bin/python3 - "$work/damaged/checkpoint.h5" <<'PY' || fail "could not damage the checkpoint"
+import sys, h5py, numpy as np
+with h5py.File(sys.argv[1], "r+") as f:
+    v = f["particles/velocity"][...]
+    v[3, 0] = np.nan
+    f["particles/velocity"][...] = v
+PY
+cp "$work/damaged/checkpoint.h5" "$work/damaged.h5"
+expect_error resume-damaged "cannot resume from the checkpoint in .*damaged: the checkpoint's particle [0-9]+ has a non-finite" -- \
+  dem "$study" --quiet --out "$work/damaged" --resume
+cmp -s "$work/damaged/checkpoint.h5" "$work/damaged.h5" || fail "resume-damaged: the checkpoint was changed"
 
 # A study the machine cannot hold is refused up front, with its estimate.
 sed -e 's/^count = 200/packing = 0.5/' -e 's/^radius_min = 0.004/radius_min = 1.0e-5/' \
