@@ -286,7 +286,7 @@ void Simulation<dim>::rebuild_neighbours() {
     }
   }
 
-  build_gather_index();
+  share_count_ = 0;  // the gather index is built by the next step, from the contacts it starts with
   position_at_build_.resize(x.size());
   build_rounding_ = 0.0;
   double extent = 0.0;
@@ -623,9 +623,7 @@ void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, b
   const Vec g = settings_.gravity;
   const double alpha = settings_.local_damping;
   const double dt = dt_;
-  // (A limit below zero: every particle counts as moved far; the lists are rebuilt each step.)
-  const double limit = move_limit();
-  const double limit2 = limit > 0.0 ? limit * limit : -1.0;
+  const double limit2 = move_limit2();
   const bool test_moves = test_moves_;
   [[maybe_unused]] const double period_z = settings_.period_z;  // 3D only
   const ContactLaw& law = settings_.particle_law;
@@ -726,7 +724,7 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
   // rebuilt or snapshots taken) the particles are reordered along the curve.
   if (sort_interval_ > 0 && cycle_ % sort_interval_ == 0) sort_particles();
   const int threads = settings_.threads;
-  if (share_count_ != share_count_for(threads)) build_gather_index();
+  if (share_count_ != share_count_for(threads)) build_gather_index();  // after a list build, or on new threads
 
   StepMeasures m;
   bool moved_far = false;
@@ -817,8 +815,7 @@ void Simulation<dim>::bound_the_moves(const StepMeasures& m) {
 
 template <int dim>
 void Simulation<dim>::test_moves_now() {
-  const double limit = move_limit();
-  const double limit2 = limit > 0.0 ? limit * limit : -1.0;
+  const double limit2 = move_limit2();
   const auto& x = particles_.position;
   double max_moved2 = 0.0;
   bool moved_far = false;
@@ -1009,9 +1006,7 @@ void Simulation<dim>::check_leaks(bool full) const {
   const auto& x = particles_.position;
   if (full) {
     for (std::size_t p = 0; p < particles_.size(); ++p) {
-      const bool finite = x[p].allFinite() && particles_.velocity[p].allFinite() &&
-                          Dimension<dim>::finite(particles_.spin[p]);
-      if (!finite || (outline_ && !outline_->contains(in_outline_frame(x[p])))) report_escape(p);
+      if (!state_is_finite(p) || (outline_ && !outline_->contains(in_outline_frame(x[p])))) report_escape(p);
     }
     return;
   }
@@ -1032,7 +1027,7 @@ void Simulation<dim>::report_escape(std::size_t p) const {
   const Vec& x = particles_.position[p];
   const std::int64_t id = particles_.id[p];
   const long cycle = cycle_;
-  if (!x.allFinite() || !particles_.velocity[p].allFinite() || !Dimension<dim>::finite(particles_.spin[p])) {
+  if (!state_is_finite(p)) {
     throw std::runtime_error(fmt::format(
         "particle {} has a non-finite state (position ({}, {})) at cycle {}: the time step is too large for the "
         "contact stiffness; lower dem.time_step.safety or dem.time_step.fixed.",
@@ -1272,8 +1267,7 @@ void Simulation<dim>::restore(const SimulationState<dim>& state) {
   balance_ = Balance{};
   validate();
   for (std::size_t p = 0; p < particles_.size(); ++p) {
-    if (!particles_.position[p].allFinite() || !particles_.velocity[p].allFinite() ||
-        !Dimension<dim>::finite(particles_.spin[p])) {
+    if (!state_is_finite(p)) {
       throw std::runtime_error(fmt::format("the checkpoint's particle {} has a non-finite position, velocity or spin: "
                                            "the checkpoint is damaged.", particles_.id[p]));
     }
@@ -1312,7 +1306,6 @@ void Simulation<dim>::restore(const SimulationState<dim>& state) {
     pair_histories_[k] = {h.normal_force, h.shear};
     pair_touched_[k] = h.normal_force >= 0.0;
   }
-  build_gather_index();  // the shares cut as the run that wrote the checkpoint cut them, with its contacts
   for (const auto& h : state.wall_histories) {
     const std::int32_t p = lookup(index_of, h.id, "particle"), w = lookup(wall_of, h.wall, "wall");
     const auto at = std::lower_bound(

@@ -159,6 +159,10 @@ class Simulation {
   StepMeasures forces_and_integrate(bool measure);
   void sort_particles();
   void check_leaks(bool full) const;
+  bool state_is_finite(std::size_t p) const {
+    return particles_.position[p].allFinite() && particles_.velocity[p].allFinite() &&
+           Dimension<dim>::finite(particles_.spin[p]);
+  }
   [[noreturn]] void report_escape(std::size_t p) const;
   void measure_balance(double unbalanced_sum);
   void update_end_reason();
@@ -216,6 +220,12 @@ class Simulation {
   double position_rounding_ = 0.0;  // what rounding may add to a step's move, at most
   bool test_moves_ = true;
   double move_limit() const { return 0.5 * settings_.skin - build_rounding_; }
+  // Its square; below zero where the limit is (every particle then counts as
+  // moved far, and the lists are rebuilt each step).
+  double move_limit2() const {
+    const double limit = move_limit();
+    return limit > 0.0 ? limit * limit : -1.0;
+  }
   void bound_the_moves(const StepMeasures& m);
   std::vector<Vec> wall_offset_since_build_;
   mutable bool rebuild_due_ = true;
@@ -234,7 +244,7 @@ class Simulation {
   struct Incoming {
     std::int32_t particle, slot;
   };
-  int share_count_ = 0;  // the shares the index below was built for
+  int share_count_ = 0;  // the shares the index below was built for; 0: not built for the current lists
   static int share_count_for(int threads) { return std::max(threads, 1); }  // one share per thread
   std::vector<std::int32_t> share_start_, cross_start_, incoming_start_, cross_pairs_;
   std::vector<double> particle_cost_;  // split_into_shares' scratch
