@@ -22,19 +22,10 @@ constexpr const char* kCaseFile = "diefill-case.json";
 // The material constants the model took, each with where its value came from
 // (the study file, diefill calibrate, or the fallback of a caller that gave neither).
 nlohmann::json model_constants(const Study& study, const std::string& model) {
-  const auto entry = [](const ModelConstant& c, double used) {
-    return nlohmann::json{{"value", used}, {"source", c.value ? c.source : "fallback: neither set nor calibrated"}};
-  };
   nlohmann::json j = nlohmann::json::object();
-  if (model == "interfoam") {
-    j["bulk_packing"] = entry(study.cfd.bulk_packing, study.cfd.interfoam_bulk_packing());
-    if (study.cfd.rheology == "herschel_bulkley") {
-      j["yield_stress"] = entry(study.cfd.yield_stress, study.cfd.herschel_bulkley_yield_stress());
-    }
-  }
-  if (model == "kinetic") {
-    j["alpha_max"] = entry(study.cfd.alpha_max, study.cfd.kinetic_alpha_max());
-    j["friction_angle"] = entry(study.cfd.friction_angle, study.cfd.kinetic_friction_angle());
+  for (const UsedConstant& c : used_constants(study, model)) {
+    j[c.name] = {{"value", c.value},
+                 {"source", c.setting->value ? c.setting->source : "fallback: neither set nor calibrated"}};
   }
   return j;
 }
@@ -138,12 +129,19 @@ StartFill plan_start(const Study& study, const ModelSetup& setup, const BlockMes
   return plan_start_fill(mesh, region, solid, setup.start_solid_fraction);
 }
 
+double case_depth(const Study& study) { return study.die.periodic_depth ? 0.0 : study.die.depth; }
+
+std::string case_geometry(const Study& study) {
+  if (!study.die.is_3d()) return "2D";
+  return study.die.periodic_depth ? "2D, a slice of the DEM's periodic depth" : "3D, front and back walls";
+}
+
 CaseInfo write_case(const Study& study, const std::string& model_name, const fs::path& case_dir,
                     const CaseOptions& options) {
   const Model& model = find_model(model_name);
   if (options.processors < 1) throw std::invalid_argument("write_case: processors must be >= 1.");
   const ModelSetup setup = model.setup(study);
-  const BlockMesh mesh = plan_block_mesh(study.die.outline, study.cfd.cell_size, study.die.depth);
+  const BlockMesh mesh = plan_block_mesh(study.die.outline, study.cfd.cell_size, case_depth(study));
 
   Variables v = setup.variables;
   v["study_name"] = study.name;
@@ -203,7 +201,7 @@ CaseInfo write_case(const Study& study, const std::string& model_name, const fs:
   info.rest_window = study.cfd.rest_window;
   if (setup.start_solid_fraction > 0.0) {
     info.start_solid_area = start.solid_area;
-    const double depth = mesh.two_d ? 1.0 : info.thickness;
+    const double depth = study.die.is_3d() ? study.die.depth : 1.0;
     info.start_mass = start.solid_area * study.powder.density * depth;
   }
   nlohmann::json j{{"model", info.model},
@@ -221,7 +219,8 @@ CaseInfo write_case(const Study& study, const std::string& model_name, const fs:
                          {"rest_speed", info.rest_speed},
                          {"rest_after", info.rest_after},
                          {"rest_window", info.rest_window},
-                         {"two_d", mesh.two_d}};
+                         {"two_d", mesh.two_d},
+                         {"geometry", case_geometry(study)}};
   j["constants"] = model_constants(study, model_name);
   io::write_file_atomically(case_dir / kCaseFile, j.dump(2) + "\n");
   return info;

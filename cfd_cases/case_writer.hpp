@@ -32,13 +32,25 @@ struct CaseInfo {
   long cells = 0;
   int processors = 1;
   // The powder the case starts with: solid area in the x-y plane (3D: per metre
-  // of depth), m^2, and mass (2D: per metre of thickness, kg/m; 3D: kg). Zero
-  // for a model that does not stand for the particles (mixing).
+  // of depth), m^2, and mass (a 2D die: per metre of thickness, kg/m; a 3D die:
+  // kg, a periodic one's 2D case counted over the die's depth, as its DEM slice
+  // is). Zero for a model that does not stand for the particles (mixing).
   double start_solid_area = 0.0, start_mass = 0.0;
   // The stop at rest (cfd.stop_at_rest, the rest speed, rest_after and rest_window as resolved).
   bool stop_at_rest = false;
   double rest_speed = 0.0, rest_after = 0.0, rest_window = 0.0;  // m/s, s, s
 };
+
+// The depth of the case's mesh: the die's depth for a 3D die with front and
+// back walls (the outline extruded, the same walls as the DEM's); 0, a 2D case,
+// for a 2D die and for a periodic 3D one: a slice of a die much wider than deep
+// has no front or back walls, and a 2D case's empty front and back stand for
+// exactly that.
+double case_depth(const Study& study);
+
+// What the case stands for, in words: "2D", "2D, a slice of the DEM's periodic
+// depth" or "3D, front and back walls".
+std::string case_geometry(const Study& study);
 
 // Writes the case for `model` into `case_dir`. An existing DieFill case there
 // is replaced; any other non-empty folder is refused. Throws std::runtime_error.

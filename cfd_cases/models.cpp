@@ -95,6 +95,20 @@ ModelSetup mixing_setup(const Study& s) {
 
 }  // namespace
 
+std::vector<UsedConstant> used_constants(const Study& study, const std::string& model) {
+  const CfdSettings& c = study.cfd;
+  if (model == "interfoam") {
+    std::vector<UsedConstant> used{{"bulk_packing", &c.bulk_packing, c.interfoam_bulk_packing()}};
+    if (c.rheology == "herschel_bulkley") used.push_back({"yield_stress", &c.yield_stress, c.herschel_bulkley_yield_stress()});
+    return used;
+  }
+  if (model == "kinetic") {
+    return {{"alpha_max", &c.alpha_max, c.kinetic_alpha_max()},
+            {"friction_angle", &c.friction_angle, c.kinetic_friction_angle()}};
+  }
+  return {};
+}
+
 const std::vector<Model>& models() {
   static const std::vector<Model> table{
       {"interfoam", "interFoam", "alpha.powder", "U", "the powder as a heavy fluid falling through air (VOF)",

@@ -48,6 +48,17 @@ struct Model {
 };
 
 const std::vector<Model>& models();
+
+// A material constant a model takes: its name (the key cfd.NAME), the study's
+// setting (its value unset when neither the study nor a calibration gave one)
+// and the value the case uses (the setting, else its fallback).
+struct UsedConstant {
+  std::string name;
+  const ModelConstant* setting = nullptr;
+  double value = 0.0;
+};
+// The constants of `model` (none for mixing), pointing into `study`.
+std::vector<UsedConstant> used_constants(const Study& study, const std::string& model);
 // Throws std::invalid_argument listing the known models when `name` is none.
 const Model& find_model(const std::string& name);
 

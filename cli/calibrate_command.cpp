@@ -6,6 +6,7 @@
 #include <memory>
 
 #include "calibrate/calibration.hpp"
+#include "cfd_cases/models.hpp"
 #include "cli/commands.hpp"
 
 namespace diefill::cli {
@@ -28,11 +29,13 @@ void print_constants(const Study& s) {
 
 }  // namespace
 
-Study calibrated(const Study& study, bool quiet) {
-  const bool needs_yield_stress = study.cfd.rheology == "herschel_bulkley" && !study.cfd.yield_stress.value;
-  if (study.cfd.alpha_max.value && study.cfd.bulk_packing.value && study.cfd.friction_angle.value && !needs_yield_stress) {
-    return study;
+Study calibrated(const Study& study, bool quiet, const std::vector<std::string>& models) {
+  // Only what the models to run take: a heavy fluid whose packing the study sets needs no DEM run.
+  bool unset = false;
+  for (const std::string& model : models.empty() ? study.cfd.models : models) {
+    for (const cfd::UsedConstant& c : cfd::used_constants(study, model)) unset = unset || !c.setting->value;
   }
+  if (!unset) return study;
   bool ran = false;
   const calibrate::Calibration c = calibrate::calibration_for(study, {1, quiet, {}}, &ran);
   if (!ran && !quiet) fmt::print("calibrate: {} (measured before)\n", calibrate::calibration_path(study).string());

@@ -39,9 +39,10 @@ Command add_cfd_command(CLI::App& app) {
   sub->add_flag("--generate-only", options->generate_only, "Write the cases, do not run them (run one with its ./Allrun)");
   sub->add_flag("--quiet", options->quiet, "No progress line");
   return {sub, [options] {
-            const Study study = calibrated(options->study.load(), options->quiet);
-            const std::vector<std::string> models = options->models.empty() ? study.cfd.models : options->models;
+            const Study loaded = options->study.load();
+            const std::vector<std::string> models = options->models.empty() ? loaded.cfd.models : options->models;
             for (const std::string& m : models) cfd::find_model(m);  // every name checked before any run
+            const Study study = calibrated(loaded, options->quiet, models);
             const std::filesystem::path root =
                 options->out.empty() ? std::filesystem::path("out") / study.name / "cfd" : std::filesystem::path(options->out);
             // The cases start with the DEM's powder: the particles it generates.

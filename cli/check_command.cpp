@@ -61,7 +61,7 @@ void print_start_masses(const Study& s) {
   const double dem_mass = dem_solid * s.powder.density * depth;
   fmt::print("Starting powder mass{}:\n", s.die.is_3d() ? "" : " (per metre of thickness)");
   fmt::print("  {:<10} {:.6g} {} ({} particles as generated)\n", "DEM", dem_mass, unit, s.particle_count());
-  const cfd::BlockMesh mesh = cfd::plan_block_mesh(s.die.outline, s.cfd.cell_size, s.die.depth);
+  const cfd::BlockMesh mesh = cfd::plan_block_mesh(s.die.outline, s.cfd.cell_size, cfd::case_depth(s));
   for (const std::string& name : s.cfd.models) {
     const cfd::ModelSetup setup = cfd::find_model(name).setup(s);
     const cfd::StartFill start = cfd::plan_start(s, setup, mesh, dem_solid);
@@ -123,9 +123,9 @@ void print_summary(const Study& s, double packing) {
   fmt::print("At packing {:g}: the {} particles cover {:.4g} m^2 of the outline's plane, {:.2f} x the die area\n",
              packing, count, solid / packing, solid / packing / outline.area());
   print_moving_walls(s);
-  fmt::print("CFD: models {}, cell size {:g} m (about {:.0f} cells), end time {:g} s\n",
-             fmt::join(s.cfd.models, ", "), s.cfd.cell_size, outline.area() / (s.cfd.cell_size * s.cfd.cell_size),
-             s.cfd.end_time);
+  const cfd::BlockMesh mesh = cfd::plan_block_mesh(outline, s.cfd.cell_size, cfd::case_depth(s));
+  fmt::print("CFD: models {}, cell size {:g} m, {} cells ({}), end time {:g} s\n", fmt::join(s.cfd.models, ", "),
+             s.cfd.cell_size, mesh.cell_count(), cfd::case_geometry(s), s.cfd.end_time);
   // The kinetic start depends on alphaMax: the calibrated one where a calibration of
   // this powder exists (check runs no DEM), else the fallback, said so.
   const auto calibration = calibrate::read_calibration(calibrate::calibration_path(s), calibrate::calibration_fingerprint(s));

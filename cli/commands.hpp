@@ -33,7 +33,8 @@ Command add_study_command(CLI::App& app);
 Command add_sweep_command(CLI::App& app);
 
 // The study with the constants it leaves unset taken from its calibration
-// (out/STUDY/calibrate/calibration.json, measured first when missing or stale).
-Study calibrated(const Study& study, bool quiet);
+// (out/STUDY/calibrate/calibration.json, measured first when missing or stale),
+// if `models` (empty: the study's cfd.models) take a constant the study leaves unset.
+Study calibrated(const Study& study, bool quiet, const std::vector<std::string>& models = {});
 
 }  // namespace diefill::cli

@@ -46,9 +46,10 @@ Command add_compare_command(CLI::App& app) {
   sub->add_option("--time", options->time, "Simulated time to compare, s (default: each method's final state)");
   sub->add_option("--out", options->out, "Output folder (default: out/STUDY/compare/MODEL)");
   return {sub, [options] {
-            const Study study = calibrated(options->study.load(), false);
-            std::vector<std::string> models = options->model.empty() ? study.cfd.models
-                                                                     : std::vector<std::string>{options->model};
+            const Study loaded = options->study.load();
+            const std::vector<std::string> models = options->model.empty() ? loaded.cfd.models
+                                                                           : std::vector<std::string>{options->model};
+            const Study study = calibrated(loaded, false, models);
             for (const std::string& model : models) {
               compare::CompareOptions o;
               o.model = model;

@@ -3,22 +3,29 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace diefill::compare {
 
-CellMapping::CellMapping(const std::vector<geometry::Box>& cells, const geometry::UniformGrid& g)
+CellMapping::CellMapping(const std::vector<geometry::Box>& cells, const geometry::UniformGrid& g,
+                         const std::vector<double>& depth_share)
     : covered_(static_cast<size_t>(g.cell_count()), 0.0) {
+  if (!depth_share.empty() && depth_share.size() != cells.size()) {
+    throw std::invalid_argument("CellMapping: one depth share per cell, or none.");
+  }
   for (size_t c = 0; c < cells.size(); ++c) {
     const geometry::Box& b = cells[c];
+    const double share = depth_share.empty() ? 1.0 : depth_share[c];
     const int i0 = std::max(0, static_cast<int>(std::floor((b.min.x() - g.origin.x()) / g.spacing)));
     const int i1 = std::min(g.nx - 1, static_cast<int>(std::floor((b.max.x() - g.origin.x()) / g.spacing)));
     const int j0 = std::max(0, static_cast<int>(std::floor((b.min.y() - g.origin.y()) / g.spacing)));
     const int j1 = std::min(g.ny - 1, static_cast<int>(std::floor((b.max.y() - g.origin.y()) / g.spacing)));
     for (int j = j0; j <= j1; ++j) {
       for (int i = i0; i <= i1; ++i) {
-        const double a = geometry::overlap_area(b, g.cell(i, j));
+        const double overlap = geometry::overlap_area(b, g.cell(i, j));
         // Slivers from coordinates read back in single precision are not overlaps.
-        if (a <= 1e-6 * g.cell_area()) continue;
+        if (overlap <= 1e-6 * g.cell_area()) continue;
+        const double a = overlap * share;
         weights_.push_back({g.index(i, j), static_cast<int>(c), a});
         covered_[static_cast<size_t>(g.index(i, j))] += a;
       }

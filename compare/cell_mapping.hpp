@@ -2,7 +2,7 @@
 // Mapping cell data of a rectilinear CFD mesh onto the compare grid.
 //
 // The mapping is conservative: each grid cell gets the area-weighted average
-// of the CFD cells overlapping it, so integrals are preserved (sum of value x
+// (3D: volume-weighted, through the depth) of the CFD cells overlapping it, so integrals are preserved (sum of value x
 // area is the same on both sides, over the area the mesh covers). A field
 // constant over the mesh maps exactly; on a grid that coincides with the mesh
 // every cell value maps exactly. It is computed once from the geometry and
@@ -19,13 +19,17 @@ namespace diefill::compare {
 
 class CellMapping {
  public:
-  // `cells`: each CFD cell's extent in x and y (blockMesh cells are axis-aligned rectangles).
-  CellMapping(const std::vector<geometry::Box>& cells, const geometry::UniformGrid& grid);
+  // `cells`: each CFD cell's extent in x and y (blockMesh cells are axis-aligned
+  // rectangles). `depth_share`: each cell's z extent over the mesh's, so that a
+  // 3D mesh maps to its averages over the depth (its volume-weighted column
+  // averages); empty: every cell spans the whole depth (a 2D mesh).
+  CellMapping(const std::vector<geometry::Box>& cells, const geometry::UniformGrid& grid,
+              const std::vector<double>& depth_share = {});
 
-  // Per grid cell, the area-weighted average of `values` (one per CFD cell);
-  // NaN where no CFD cell overlaps.
+  // Per grid cell, the area- (3D: volume-) weighted average of `values` (one
+  // per CFD cell); NaN where no CFD cell overlaps.
   std::vector<double> apply(const std::vector<double>& values) const;
-  // Per grid cell, the area the CFD mesh covers in it.
+  // Per grid cell, the area the CFD mesh covers in it (3D: its volume there over the mesh's depth).
   const std::vector<double>& covered_area() const { return covered_; }
 
  private:

@@ -56,8 +56,9 @@ double atmosphere_pressure(const CfdResult& cfd, const std::vector<double>& alph
   const auto& p = require(cfd, "p");
   for (size_t c = 0; c < cfd.cells.size(); ++c) {
     if (cfd.cells[c].max.y() >= top - 1e-12 && alpha[c] < 0.01) {
-      sum += p[c] * cfd.cells[c].area();
-      area += cfd.cells[c].area();
+      const double weight = cfd.cells[c].area() * (cfd.depth_share.empty() ? 1.0 : cfd.depth_share[c]);
+      sum += p[c] * weight;
+      area += weight;
     }
   }
   return area > 0.0 ? sum / area : 0.0;
@@ -106,7 +107,7 @@ GridFields build_grid_fields(const Study& study, const DemFrame& dem, const CfdR
   };
 
   // CFD: one mapping for every field.
-  const CellMapping mapping(cfd.cells, f.grid);
+  const CellMapping mapping(cfd.cells, f.grid, cfd.depth_share);
   f.cfd_alpha = mapping.apply(require(cfd, phases.powder_field));
   std::vector<double> mixture(cfd.cells.size());
   const auto& alpha = require(cfd, phases.powder_field);

@@ -131,16 +131,22 @@ CfdResult read_openfoam_case(const fs::path& case_dir, double time) {
   }
   const vtkIdType n = mesh->GetNumberOfCells();
   result.cells.resize(static_cast<size_t>(n));
+  result.depth_share.resize(static_cast<size_t>(n));
+  double z_min = INFINITY, z_max = -INFINITY;
   for (vtkIdType c = 0; c < n; ++c) {
     double b[6];
     mesh->GetCellBounds(c, b);
     // A damaged points file can give VTK non-finite coordinates; the mapping must never see them.
-    if (!std::all_of(b, b + 4, [](double v) { return std::isfinite(v); }) || b[0] > b[1] || b[2] > b[3]) {
+    if (!std::all_of(b, b + 6, [](double v) { return std::isfinite(v); }) || b[0] > b[1] || b[2] > b[3] || b[4] >= b[5]) {
       throw std::runtime_error(fmt::format("{}: cell {} of the mesh has no finite extent (a damaged "
                                            "constant/polyMesh/points?).", case_dir.string(), c));
     }
     result.cells[static_cast<size_t>(c)] = {{b[0], b[2]}, {b[1], b[3]}};
+    result.depth_share[static_cast<size_t>(c)] = b[5] - b[4];
+    z_min = std::min(z_min, b[4]);
+    z_max = std::max(z_max, b[5]);
   }
+  for (double& share : result.depth_share) share /= z_max - z_min;
   vtkCellData* data = mesh->GetCellData();
   for (int a = 0; a < data->GetNumberOfArrays(); ++a) {
     vtkDataArray* array = data->GetArray(a);

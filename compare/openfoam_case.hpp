@@ -17,7 +17,10 @@ struct CfdResult {
   std::filesystem::path case_dir;
   double time = 0.0;
   bool decomposed = false;
-  std::vector<geometry::Box> cells;  // each cell's x-y extent (2D, one cell thick)
+  std::vector<geometry::Box> cells;  // each cell's x-y extent
+  // Each cell's z extent over the mesh's (1 in a 2D case, one cell thick): a 3D
+  // case is compared through its averages over the depth, each cell weighted by it.
+  std::vector<double> depth_share;
   std::map<std::string, std::vector<double>> scalars;      // per cell
   std::map<std::string, std::vector<Eigen::Vector2d>> vectors;  // per cell, x-y components
   std::vector<double> times;  // every time the case holds

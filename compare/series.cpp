@@ -74,7 +74,7 @@ void write_series(const fs::path& path, const Study& study, const fs::path& dem_
   }
 
   const CfdResult first = read_openfoam_case(cfd_case, 0.0);
-  const CellMapping mapping(first.cells, grid);
+  const CellMapping mapping(first.cells, grid, first.depth_share);
   std::vector<double> cfd_times, alpha_all, pressure_all, velocity_all, cfd_region_fraction;
   ParaviewSeries paraview(path.parent_path());
   for (double t : first.times) {

@@ -16,7 +16,8 @@ import thesis
 from verdicts import lookup, verdicts
 
 
-def parameters(study):
+def parameters(study, study_dir):
+    """The study's inputs, and what its CFD cases stand for."""
     p, d, c = study["powder"], study["dem"], study["cfd"]
     fill = p["fill"]
     count = fill.get("count", f"packing {fill.get('packing')}")
@@ -47,6 +48,11 @@ def parameters(study):
         ("CFD models", ", ".join(c["models"])), ("CFD cell size", f"{c['cell_size']:g} m"),
         ("CFD end time", f"{c['end_time']:g} s"),
     ]
+    # What the CFD cases stand for (2D, a 2D slice of a periodic 3D die, or 3D with its walls), as written.
+    cases = [load_json(case / "diefill-case.json") or {} for case in sorted((study_dir / "cfd").glob("*"))]
+    geometries = sorted({f"{info['geometry']}, {info.get('cells', '?')} cells" for info in cases if "geometry" in info})
+    if geometries:
+        rows.insert(1, ("CFD geometry", "; ".join(geometries)))
     return table([(html.escape(k), v) for k, v in rows], ["parameter", "value"])
 
 
@@ -283,7 +289,7 @@ def main():
 
     sections = [f"<h1>{html.escape(study['study']['name'])}</h1>",
                 f"<p>{html.escape(study['study'].get('description', ''))}</p>",
-                "<h2>Study</h2>", parameters(study), continuum_constants(study_dir),
+                "<h2>Study</h2>", parameters(study, study_dir), continuum_constants(study_dir),
                 figure(report_dir, plots / "calibration.png", "diefill calibrate: the settled packing and its interior "
                        "(top), the same bed slumped through a gate and its fitted flank (bottom)"),
                 figure(report_dir, plots / "die.png", "The die: walls, open edges and vents, regions, fill region")]

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <fstream>
@@ -136,6 +137,48 @@ TEST(BlockMeshDict, ThreeDimensionalDieIsExtrudedWithWallsFrontAndBack) {
   EXPECT_EQ(mesh.z_cells, 5);
   EXPECT_EQ(mesh.patches.count("frontAndBack"), 0u);
   EXPECT_EQ(mesh.cell_count(), 432L * 5);
+}
+
+TEST(CaseWriter, APeriodic3dStudyGetsThe2dCaseAndAWalledOneThe3dCase) {
+  // thesis-3d's slice is periodic: no front or back walls, so the 2D case (one
+  // cell thick, front and back empty). The same die with front_back = walls:
+  // the outline extruded by its depth (40 mm: 4 layers of 10 mm), the front and
+  // back faces walls like the outline's, no empty patch. Both hold the DEM's
+  // mass over the die's depth (kg), so the two cases' start masses are equal.
+  Study periodic = study("thesis-3d");
+  ASSERT_TRUE(periodic.die.periodic_depth);
+  Study walled = periodic;
+  walled.die.periodic_depth = false;
+  const fs::path dir = fs::temp_directory_path() / "diefill-case-depth-test";
+  fs::remove_all(dir);
+  const double solid = dem::generated_solid_area(periodic);
+  const CaseInfo slice = write_case(periodic, "interfoam", dir / "periodic", {1, solid});
+  const CaseInfo extruded = write_case(walled, "interfoam", dir / "walls", {1, solid});
+  const ParsedDict d2 = parse_dict(read(dir / "periodic/system/blockMeshDict"));
+  const ParsedDict d3 = parse_dict(read(dir / "walls/system/blockMeshDict"));
+
+  EXPECT_EQ(d2.patch_types.at("frontAndBack"), "empty");
+  EXPECT_EQ(d2.patches.at("frontAndBack").size(), 2 * d2.hexes.size());
+  EXPECT_NEAR(slice.thickness, periodic.cfd.cell_size, 1e-12);
+  for (const auto& h : d2.hexes) EXPECT_EQ(h.n[2], 1);
+  EXPECT_EQ(d3.patch_types.count("frontAndBack"), 0u);
+  EXPECT_NEAR(extruded.thickness, 0.04, 1e-12);
+  for (const auto& h : d3.hexes) EXPECT_EQ(h.n[2], 4);
+  EXPECT_EQ(extruded.cells, 4 * slice.cells);
+  // The 3D walls: the 2D case's walls (their sides) and two faces per block.
+  EXPECT_EQ(d3.patches.at("walls").size(), d2.patches.at("walls").size() + 2 * d3.hexes.size());
+
+  const nlohmann::json j2 = nlohmann::json::parse(read(dir / "periodic/diefill-case.json"));
+  const nlohmann::json j3 = nlohmann::json::parse(read(dir / "walls/diefill-case.json"));
+  EXPECT_TRUE(j2.at("two_d").get<bool>());
+  EXPECT_FALSE(j3.at("two_d").get<bool>());
+  EXPECT_EQ(j2.at("geometry"), "2D, a slice of the DEM's periodic depth");
+  EXPECT_EQ(j3.at("geometry"), "3D, front and back walls");
+  double dem_mass = 0.0;
+  for (double m : dem::generate_particles_3d(periodic).mass) dem_mass += m;
+  EXPECT_NEAR(slice.start_mass / dem_mass, 1.0, 0.01);
+  EXPECT_NEAR(extruded.start_mass / dem_mass, 1.0, 0.01);
+  fs::remove_all(dir);
 }
 
 TEST(CaseWriter, WritesAnOrdinaryCaseThatRecordsItsStudy) {

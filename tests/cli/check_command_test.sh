@@ -38,6 +38,17 @@ grep -q "Die motion: .* 40 Hz, 20 periods (Gamma 1.29)" <("$diefill" check "$sou
 # 3D: the extrusion and the spheres' volume fraction.
 grep -q "3D: the outline extruded over z in \[0, 0.04\] m, front and back periodic" <("$diefill" check "$source_dir/studies/thesis-3d.toml") ||
   fail "thesis-3d is not summarised as 3D"
+# Its CFD: the periodic slice gets the 2D case; the same die with walls the extruded one,
+# 4 layers of 10 mm through its 40 mm depth.
+thesis3d="$source_dir/studies/thesis-3d.toml"
+grep -q "CFD: models interfoam, kinetic, cell size 0.01 m, [0-9]* cells (2D, a slice of the DEM's periodic depth)" \
+  <("$diefill" check "$thesis3d") || fail "thesis-3d does not say its CFD is the 2D case"
+cells_2d=$("$diefill" check "$thesis3d" | sed -n 's/^CFD: .*, \([0-9]*\) cells.*/\1/p')
+cells_3d=$("$diefill" check "$thesis3d" --set die.front_back=walls | sed -n 's/^CFD: .*, \([0-9]*\) cells (3D, front and back walls).*/\1/p')
+[ -n "$cells_2d" ] && [ "$cells_3d" = "$((4 * cells_2d))" ] ||
+  fail "thesis-3d with walls: expected a 3D case of 4 x $cells_2d cells, got '$cells_3d'"
+grep -q "  interfoam .* kg (1.0000 of the DEM's)" <("$diefill" check "$thesis3d" --set die.front_back=walls) ||
+  fail "thesis-3d with walls: interfoam does not start with the DEM's mass"
 
 expect_error missing-file "no such study file" -- check "$work/nope.toml"
 expect_error unknown-override "unknown key powder.frction" -- check "$model1" --set powder.frction=0.2

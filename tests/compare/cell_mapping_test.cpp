@@ -68,5 +68,19 @@ TEST(CellMapping, CellsWithoutMeshAreNaN) {
   EXPECT_EQ(mapped[static_cast<size_t>(g.index(1, 1))], 4.0);
 }
 
+TEST(CellMapping, A3dMeshMapsToVolumeWeightedDepthAverages) {
+  // One 0.01 m column in two layers, a quarter and three quarters of the
+  // depth, holding 4 and 8: the depth average is 0.25 x 4 + 0.75 x 8 = 7 (an
+  // area average would give 6), and the column covers the cell's area once.
+  const std::vector<geometry::Box> cells = {{{0, 0}, {0.01, 0.01}}, {{0, 0}, {0.01, 0.01}}};
+  UniformGrid g;
+  g.spacing = 0.01;
+  g.nx = g.ny = 1;
+  const CellMapping mapping(cells, g, {0.25, 0.75});
+  EXPECT_NEAR(mapping.apply({4, 8})[0], 7.0, 1e-12);
+  EXPECT_NEAR(mapping.covered_area()[0], 1e-4, 1e-16);
+  EXPECT_THROW(CellMapping(cells, g, {1.0}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace diefill::compare

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Fixture of openfoam_reader_test: a short interfoam case of the CI study, and a
-# copy decomposed into two processor folders (not reconstructed).
+# copy decomposed into two processor folders (not reconstructed), and a 3D case.
 set -u
 diefill=$1 test_binary=$2
 study=$3
@@ -18,4 +18,7 @@ require_openfoam
     decomposePar -force >log.decomposePar 2>&1 && rm -rf 0 ||
     { tail -20 log.*; exit 1; }
 ) || { echo "FAIL: could not decompose the case"; exit 1; }
-"$test_binary" "$work/serial/interfoam" "$work/parts/interfoam"
+# The hydrostatic column (tests/cfd) extruded 30 mm with front and back walls: a 3D case.
+"$diefill" cfd "$source_dir/tests/cfd/hydrostatic.toml" --model interfoam --quiet --set die.depth=0.03 \
+  --set cfd.end_time=0.05 --out "$work/extruded" >/dev/null || exit 1
+"$test_binary" "$work/serial/interfoam" "$work/parts/interfoam" "$work/extruded/interfoam"
