@@ -196,6 +196,7 @@ CaseInfo write_case(const Study& study, const std::string& model_name, const fs:
   info.cells = mesh.cell_count();
   info.processors = options.processors;
   info.stop_at_rest = stop_at_rest;
+  info.two_d = mesh.two_d;
   info.rest_speed = study.cfd_rest_speed();
   info.rest_after = rest_after;
   info.rest_window = study.cfd.rest_window;
@@ -243,6 +244,7 @@ CaseInfo read_case_info(const fs::path& case_dir) {
   info.processors = j.at("processors");
   info.start_solid_area = j.value("start_solid_area", 0.0);
   info.start_mass = j.value("start_mass", 0.0);
+  info.two_d = j.value("two_d", true);
   info.stop_at_rest = j.value("stop_at_rest", false);
   info.rest_speed = j.value("rest_speed", 0.0);
   info.rest_after = j.value("rest_after", 0.0);

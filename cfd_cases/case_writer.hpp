@@ -38,11 +38,12 @@ struct CaseInfo {
   double start_solid_area = 0.0, start_mass = 0.0;
   // The stop at rest (cfd.stop_at_rest, the rest speed, rest_after and rest_window as resolved).
   bool stop_at_rest = false;
+  bool two_d = true;  // one cell thick, front and back empty (case_depth 0)
   double rest_speed = 0.0, rest_after = 0.0, rest_window = 0.0;  // m/s, s, s
 };
 
 // The depth of the case's mesh: the die's depth for a 3D die with front and
-// back walls (the outline extruded, the same walls as the DEM's); 0, a 2D case,
+// back walls (the outline extruded, walls front and back where the DEM has them); 0, a 2D case,
 // for a 2D die and for a periodic 3D one: a slice of a die much wider than deep
 // has no front or back walls, and a 2D case's empty front and back stand for
 // exactly that.

@@ -29,9 +29,9 @@ void print_constants(const Study& s) {
 
 }  // namespace
 
-Study calibrated(const Study& study, bool quiet, const std::vector<std::string>& models) {
+Study calibrated(const Study& study, bool quiet, const std::vector<std::string>& models, bool needs_bulk_packing) {
   // Only what the models to run take: a heavy fluid whose packing the study sets needs no DEM run.
-  bool unset = false;
+  bool unset = needs_bulk_packing && !study.cfd.bulk_packing.value;
   for (const std::string& model : models.empty() ? study.cfd.models : models) {
     for (const cfd::UsedConstant& c : cfd::used_constants(study, model)) unset = unset || !c.setting->value;
   }

@@ -49,7 +49,7 @@ Command add_compare_command(CLI::App& app) {
             const Study loaded = options->study.load();
             const std::vector<std::string> models = options->model.empty() ? loaded.cfd.models
                                                                            : std::vector<std::string>{options->model};
-            const Study study = calibrated(loaded, false, models);
+            const Study study = calibrated(loaded, false, models, /*needs_bulk_packing=*/true);
             for (const std::string& model : models) {
               compare::CompareOptions o;
               o.model = model;

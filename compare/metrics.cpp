@@ -361,6 +361,10 @@ Metrics compute_metrics(const Study& s, const GridFields& f, const DemFrame& dem
     const geometry::Box box = column ? column->box : s.die.outline.bounding_box();
     m.profile_region = column ? column->name : "die";
     m.profile_width = box.width();
+    // The walls that carry the column: a slot's two sides (2D, or a periodic depth);
+    // with front and back walls too, the section's perimeter over its area, 2 (W + D) / (W D).
+    const bool walled_depth = s.die.is_3d() && !s.die.periodic_depth;
+    m.janssen_width = walled_depth ? box.width() * s.die.depth / (box.width() + s.die.depth) : box.width();
     const geometry::Box whole = s.die.outline.bounding_box();
     const geometry::Box strip{{box.min.x(), box.min.y()}, {box.max.x(), whole.max.y()}};
     std::vector<double> row_y, dem_vertical, dem_mean, cfd_p, cfd_solids, cfd_stress, dem_phi, cfd_alpha, cfd_rho;
@@ -418,10 +422,10 @@ Metrics compute_metrics(const Study& s, const GridFields& f, const DemFrame& dem
     // at depth is not taken for one whose walls carry less.
     std::vector<double> dem_density;
     for (double phi : dem_phi) dem_density.push_back(phi * s.powder.density);
-    m.janssen_dem = fit_janssen(dem_depth, dem_vertical, dem_density, m.profile_width);
-    m.janssen_cfd = fit_janssen(cfd_depth, cfd_stress, cfd_rho, m.profile_width);
-    const std::vector<double> janssen_dem_curve = janssen_stress(dem_depth, dem_density, m.janssen_dem.k_mu, m.profile_width);
-    const std::vector<double> janssen_cfd_curve = janssen_stress(cfd_depth, cfd_rho, m.janssen_cfd.k_mu, m.profile_width);
+    m.janssen_dem = fit_janssen(dem_depth, dem_vertical, dem_density, m.janssen_width);
+    m.janssen_cfd = fit_janssen(cfd_depth, cfd_stress, cfd_rho, m.janssen_width);
+    const std::vector<double> janssen_dem_curve = janssen_stress(dem_depth, dem_density, m.janssen_dem.k_mu, m.janssen_width);
+    const std::vector<double> janssen_cfd_curve = janssen_stress(cfd_depth, cfd_rho, m.janssen_cfd.k_mu, m.janssen_width);
     // Each method's weight above a row: its own density integrated down from the top.
     std::vector<double> dem_weight(row_y.size(), 0.0), cfd_weight(row_y.size(), 0.0);
     for (size_t k = row_y.size(); k-- > 0;) {

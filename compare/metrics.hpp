@@ -119,6 +119,9 @@ struct Metrics {
   DensityVariation density_variation;
   std::string profile_region;
   double profile_width = 0.0;
+  // The W of the Janssen fits: the profile's width, or with front and back walls
+  // (a walled 3D die of depth D) the section's area over half its perimeter, W D / (W + D).
+  double janssen_width = 0.0;
   double bulk_density = 0.0;  // kg/m^3, DEM mean over the packed part of the profile column
   double cfd_bulk_density = 0.0;  // kg/m^3, CFD mixture density, mean over its rows holding powder
   // The DEM's vertical stress sigma_yy is set against cfd_stress, which is

@@ -58,6 +58,15 @@ CompareSummary run_compare(const Study& study, CompareOptions o) {
   const DemFrame dem = read_dem_frame(o.dem_dir, o.time < 0.0 ? -1.0 : cfd.time);
   const GridFields fields = build_grid_fields(study, dem, cfd, phases);
   const std::optional<cfd::CaseInfo> info = case_info_if_written(o.cfd_case);
+  // A 3D case stands only for a DEM with front and back walls, the 2D case for the others.
+  const bool dem_walled_3d = dem.dimension == 3 && !(dem.period_z > 0.0);
+  if (info && info->two_d == dem_walled_3d) {
+    throw std::runtime_error(fmt::format(
+        "{}: a {} CFD case, against a DEM run {} ({}): the two stand for different dies; write the case again "
+        "(`diefill cfd`) for this study.", o.cfd_case.string(), info->two_d ? "2D" : "3D",
+        dem.dimension == 2 ? "in 2D" : dem_walled_3d ? "in 3D with front and back walls" : "in 3D with a periodic depth",
+        o.dem_dir.string()));
+  }
   const MethodRest dem_state = dem_rest(o.dem_dir, dem, study.dem_rest_speed());
   const MethodRest cfd_state = cfd_rest(info ? &*info : nullptr, cfd.time);
   CompareSummary summary{compute_metrics(study, fields, dem, phases), dem.time, cfd.time, o.out_dir, dem_state, cfd_state};

@@ -153,7 +153,7 @@ nlohmann::json metrics_json(const Metrics& m, const Provenance& p, const GridFie
           {"fill_shape", fill_shape(m.fill_shape)},
           {"packed_density", packed_density(m.packed_density)},
           {"density_variation", density_variation(m.density_variation)},
-          {"profile", {{"region", m.profile_region}, {"width", m.profile_width}, {"depth", number(m.profile_depth)}, {"bulk_density", number(m.bulk_density)},
+          {"profile", {{"region", m.profile_region}, {"width", m.profile_width}, {"janssen_width", m.janssen_width}, {"depth", number(m.profile_depth)}, {"bulk_density", number(m.bulk_density)},
                        {"cfd_bulk_density", number(m.cfd_bulk_density)},
                        {"dem_stress", "vertical stress sigma_yy"}, {"cfd_stress", m.cfd_stress_measure},
                        {"janssen_dem", janssen(m.janssen_dem)}, {"janssen_cfd", janssen(m.janssen_cfd)},

@@ -199,7 +199,8 @@ def arching(m):
         return Verdict(claim, FAILS, "the continuum carries no more of its weight than the DEM: " + numbers)
     # At most how much of the weight the walls take within the DEM's interval: Janssen
     # with K mu_w at the interval's top over the profile's depth (a constant density).
-    high, depth, width = jd.get("k_mu_high"), prof.get("depth"), prof.get("width")
+    # The fits' W: with front and back walls the section's W D / (W + D) (docs/compare.md).
+    high, depth, width = jd.get("k_mu_high"), prof.get("depth"), prof.get("janssen_width", prof.get("width"))
     if _finite(high, depth, width) and width > 0 and depth > 0:
         length = width / (2 * high) if high > 0 else math.inf
         most = 1 - length / depth * (1 - math.exp(-depth / length)) if math.isfinite(length) else 0.0

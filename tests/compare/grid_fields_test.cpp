@@ -291,6 +291,15 @@ TEST(CompareGridFields, WithoutKineticTheoryTheStressIsTheGaugePressure) {
   ASSERT_FALSE(m.profile.empty());
   EXPECT_TRUE(std::isnan(m.profile.front().cfd_solids_pressure));
   EXPECT_EQ(m.profile.front().cfd_stress, m.profile.front().cfd_pressure);
+  // Janssen's walls: a slot's two sides; with front and back walls D apart as well,
+  // perimeter 2 (W + D) over area W D, so W D / (W + D); a periodic depth has none.
+  EXPECT_EQ(m.janssen_width, m.profile_width);
+  Study walled = study;
+  walled.die.depth = 0.05;
+  const double w = m.profile_width;
+  EXPECT_NEAR(compute_metrics(walled, f, frame, phases).janssen_width, w * 0.05 / (w + 0.05), 1e-12);
+  walled.die.periodic_depth = true;
+  EXPECT_EQ(compute_metrics(walled, f, frame, phases).janssen_width, w);
 }
 
 TEST(CompareGridFields, FillShapeApartFromThePackedDensity) {

@@ -184,4 +184,20 @@ PY
 for stage in calibrate dem dem-replicates cfd-interfoam cfd-kinetic; do
   grep -q "== $stage: up to date, skipped" "$work/second.log" || { echo "FAIL: $stage was not skipped on the second run"; cat "$work/second.log"; exit 1; }
 done
+# A CFD case that stands for another die (marked 3D, against this 2D DEM) is refused
+# by compare, naming the case, and the comparison already there is left as it was.
+mkdir -p "$work/mismatch/out/ci-small/cfd" && cd "$work/mismatch" || exit 1
+cp -r "$work/out/ci-small/dem" "$work/out/ci-small/calibrate" "$work/out/ci-small/dem-replicates" out/ci-small/
+cp -r "$work/out/ci-small/cfd/interfoam" out/ci-small/cfd/
+/usr/bin/python3 -c "import json, sys; p = sys.argv[1]; j = json.load(open(p)); j['two_d'] = False; json.dump(j, open(p, 'w'))" \
+  out/ci-small/cfd/interfoam/diefill-case.json
+# (expect_error's files would clash with this study's out/ folder: checked by hand.)
+if "$diefill" compare "$source_dir/studies/ci-small.toml" --model interfoam --set dem.replicates=2 \
+  >"$work/mismatch.log" 2>&1; then
+  fail "case-for-another-die: compare exited 0"
+fi
+grep -q "cfd/interfoam: a 3D CFD case, against a DEM run in 2D" "$work/mismatch.log" ||
+  fail "case-for-another-die: no message naming the case: $(tail -c 600 "$work/mismatch.log")"
+[ ! -e out/ci-small/compare ] || fail "case-for-another-die: compare wrote its outputs"
+[ "$failures" -eq 0 ] || exit 1
 echo "study tests passed"
