@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -22,7 +23,18 @@ struct StudyOptions {
   std::vector<std::string> assignments;
   void add_to(CLI::App& command);
   Study load() const;
+  // The study file and its --set overrides as shell words, for a command to repeat.
+  std::string command_words() const;
 };
+
+// A run stopped by SIGINT or SIGTERM: main prints it and exits 130, as a shell does.
+struct Interrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// `word` as a POSIX shell reads it back: as it is when it holds only
+// [A-Za-z0-9_./=:,+@%-], else in single quotes (a quote in it as '\'').
+std::string shell_word(const std::string& word);
 
 Command add_check_command(CLI::App& app);
 Command add_calibrate_command(CLI::App& app);
@@ -34,7 +46,10 @@ Command add_sweep_command(CLI::App& app);
 
 // The study with the constants it leaves unset taken from its calibration
 // (out/STUDY/calibrate/calibration.json, measured first when missing or stale),
-// if `models` (empty: the study's cfd.models) take a constant the study leaves unset.
-Study calibrated(const Study& study, bool quiet, const std::vector<std::string>& models = {});
+// if `models` (empty: the study's cfd.models) take a constant the study leaves unset
+// (or, `needs_bulk_packing`, the bulk packing is unset: the comparison's threshold of
+// where the DEM has powder is half of it, whatever the model).
+Study calibrated(const Study& study, bool quiet, const std::vector<std::string>& models = {},
+                 bool needs_bulk_packing = false);
 
 }  // namespace diefill::cli

@@ -19,6 +19,15 @@ struct DemOptions {
   bool quiet = false;
 };
 
+// The command that goes on from the checkpoint: this one, every option kept, with --resume.
+std::string resume_command(const DemOptions& o) {
+  std::string command = "diefill dem " + o.study.command_words();
+  if (!o.out.empty()) command += " --out " + shell_word(o.out);
+  if (o.threads != 1) command += fmt::format(" --threads {}", o.threads);
+  if (o.quiet) command += " --quiet";
+  return command + " --resume";
+}
+
 }  // namespace
 
 Command add_dem_command(CLI::App& app) {
@@ -41,8 +50,8 @@ Command add_dem_command(CLI::App& app) {
             run.threads = options->threads;
             const dem::RunSummary s = dem::run_study(study, run);
             if (s.interrupted) {
-              fmt::print("Interrupted at cycle {} (t = {:.4g} s); checkpoint written. Go on with: diefill dem {} --resume\n",
-                         s.cycles, s.time, options->study.file);
+              fmt::print("Interrupted at cycle {} (t = {:.4g} s); checkpoint written. Go on with: {}\n", s.cycles, s.time,
+                         resume_command(*options));
               return 130;
             }
             fmt::print("DEM {}: {} particles, {} cycles, t = {:.4g} s, ended by {}; {:.2f} s wall, {:.3g} particle-steps/s\n",

@@ -20,6 +20,21 @@ Study StudyOptions::load() const {
   return load_study(file, overrides);
 }
 
+std::string StudyOptions::command_words() const {
+  std::string words = shell_word(file);
+  for (const std::string& a : assignments) words += " --set " + shell_word(a);
+  return words;
+}
+
+std::string shell_word(const std::string& word) {
+  const bool plain = !word.empty() && word.find_first_not_of("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz"
+                                                             "0123456789_./=:,+@%-") == std::string::npos;
+  if (plain) return word;
+  std::string quoted = "'";
+  for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return quoted + "'";
+}
+
 }  // namespace diefill::cli
 
 int main(int argc, char** argv) {
@@ -42,6 +57,9 @@ int main(int argc, char** argv) {
       if (command.app->parsed()) return command.run();
     }
     return 2;
+  } catch (const Interrupted& e) {
+    fmt::print(stderr, "diefill: {}\n", e.what());
+    return 130;
   } catch (const std::exception& e) {
     fmt::print(stderr, "diefill: error: {}\n", e.what());
     return 1;

@@ -7,6 +7,7 @@
 #include <fmt/ranges.h>
 
 #include <chrono>
+#include <csignal>
 #include <cstdlib>
 #include <fstream>
 #include <memory>
@@ -37,7 +38,9 @@ struct StudyCommandOptions {
 };
 
 // Marks a stage done for one version of the study; a later run with the same
-// study and nothing upstream rerun skips it.
+// study and nothing upstream rerun skips it. A stage's mark is removed before
+// it runs and written only once it has finished, so a stage interrupted at any
+// point (SIGINT, SIGKILL, a failure) is never taken as done.
 class Stages {
  public:
   Stages(fs::path dir, std::string fingerprint) : dir_(std::move(dir)), fingerprint_(std::move(fingerprint)) {
@@ -49,6 +52,7 @@ class Stages {
     s << in.rdbuf();
     return in && s.str() == fingerprint_;
   }
+  void started(const std::string& name) const { fs::remove(dir_ / (name + ".done")); }
   void done(const std::string& name) const { io::write_file_atomically(dir_ / (name + ".done"), fingerprint_); }
 
  private:
@@ -56,12 +60,23 @@ class Stages {
   std::string fingerprint_;
 };
 
-int run_script(const std::string& command) {
+// What an interrupted stage leaves: no mark, so the same command runs it again.
+std::string interrupted_stage(const std::string& stage) {
+  return fmt::format("interrupted during stage {}; it is not marked done: run the same command again to run it "
+                     "and those after it.", stage);
+}
+
+// The script's exit status. std::system ignores SIGINT in this process while the
+// script runs, so a Ctrl-C stops only the script: taken here as the study's interruption.
+int run_script(const std::string& command, const std::string& stage) {
   const int status = std::system(command.c_str());
+  const bool interrupted = (WIFSIGNALED(status) && (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM)) ||
+                           (WIFEXITED(status) && WEXITSTATUS(status) == 130);
+  if (interrupted) throw Interrupted(interrupted_stage(stage));
   return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
 }
 
-std::string quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+std::string quoted(const fs::path& p) { return shell_word(p.string()); }
 
 // The CFD cases have the die's outline only: no wall sets (a feed shoe, a gate)
 // and no moving die. For such a study the CFD and compare stages run only when
@@ -138,6 +153,7 @@ Command add_study_command(CLI::App& app) {
               }
               fmt::print("== {}\n", name);
               std::fflush(stdout);
+              stages.started(name);
               const auto t0 = Clock::now();
               body();
               const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -151,6 +167,7 @@ Command add_study_command(CLI::App& app) {
               run.out_dir = out / "dem";
               run.quiet = options->quiet;
               const auto s = dem::run_study(study, run);
+              if (s.interrupted) throw Interrupted(interrupted_stage("dem"));
               fmt::print("DEM: {} particles, {} cycles, t = {:.4g} s, {}; {:.1f} s\n", s.particles, s.cycles, s.time,
                          s.end_reason, s.wall_seconds);
             });
@@ -164,6 +181,7 @@ Command add_study_command(CLI::App& app) {
                   run.out_dir = replicate.dir;
                   run.quiet = options->quiet;
                   const auto s = dem::run_study(compare::with_seed(study, replicate.seed), run);
+                  if (s.interrupted) throw Interrupted(interrupted_stage("dem-replicates"));
                   fmt::print("DEM seed {}: {} particles, t = {:.4g} s, {}; {:.1f} s\n", replicate.seed, s.particles,
                              s.time, s.end_reason, s.wall_seconds);
                 }
@@ -221,13 +239,14 @@ Command add_study_command(CLI::App& app) {
             upstream_ran = true;  // plots and report are cheap: always redrawn
             stage("plots", [&] {
               const std::string py = "/usr/bin/python3 ";
-              int failures = run_script(py + quoted(scripts / "plot_die.py") + " " + quoted(out / "study.toml") + " -o " +
+              auto plot = [](const std::string& command) { return run_script(command, "plots"); };
+              int failures = plot(py + quoted(scripts / "plot_die.py") + " " + quoted(out / "study.toml") + " -o " +
                                         quoted(out / "plots" / "die") + " >/dev/null");
               if (fs::exists(out / "calibrate" / "packing.csv") && fs::exists(out / "calibrate" / "repose.csv")) {
-                failures += run_script(py + quoted(scripts / "plot_calibration.py") + " " + quoted(out / "calibrate") +
+                failures += plot(py + quoted(scripts / "plot_calibration.py") + " " + quoted(out / "calibrate") +
                                        " -o " + quoted(out / "plots" / "calibration.png") + " >/dev/null");
               }
-              failures += run_script(py + quoted(scripts / "plot_dem_measurements.py") + " " + quoted(out / "dem") +
+              failures += plot(py + quoted(scripts / "plot_dem_measurements.py") + " " + quoted(out / "dem") +
                                      " -o " + quoted(out / "plots") + " >/dev/null");
               // DEM snapshots at a few times, like the reference study's figures 19-25.
               std::vector<fs::path> frames;
@@ -235,30 +254,30 @@ Command add_study_command(CLI::App& app) {
               std::sort(frames.begin(), frames.end());
               for (size_t k : {frames.size() / 4, frames.size() / 2, frames.size() - 1}) {
                 if (frames.empty()) break;
-                failures += run_script(py + quoted(scripts / "plot_dem_snapshot.py") + " " + quoted(frames[k]) + " -o " +
+                failures += plot(py + quoted(scripts / "plot_dem_snapshot.py") + " " + quoted(frames[k]) + " -o " +
                                        quoted(out / "plots" / fmt::format("dem_snapshot_{:06d}.png", k)) + " >/dev/null");
               }
               // Feed-shoe and vibration results (dem/fill_metrics.json): the density map and wall forces.
               if (fs::exists(out / "dem" / "fill_metrics.json") && fs::exists(out / "dem" / "density_map.csv")) {
-                failures += run_script(py + quoted(scripts / "plot_feed_shoe.py") + " " + quoted(out / "dem") + " -o " +
+                failures += plot(py + quoted(scripts / "plot_feed_shoe.py") + " " + quoted(out / "dem") + " -o " +
                                        quoted(out / "plots") + " >/dev/null");
               }
               for (const std::string& model : cfd_models) {
                 const fs::path c = out / "compare" / model;
                 for (const char* script : {"plot_compare_fields.py", "plot_profiles.py", "plot_fill_history.py",
                                            "plot_cfd_snapshots.py"}) {
-                  failures += run_script(py + quoted(scripts / script) + " " + quoted(c) + " -o " + quoted(out / "plots") +
+                  failures += plot(py + quoted(scripts / script) + " " + quoted(c) + " -o " + quoted(out / "plots") +
                                          " >/dev/null");
                 }
               }
-              failures += run_script(py + quoted(scripts / "plot_animation.py") + " " + quoted(out) + " -o " +
+              failures += plot(py + quoted(scripts / "plot_animation.py") + " " + quoted(out) + " -o " +
                                      quoted(out / "plots") + " >/dev/null");
               if (failures) throw std::runtime_error(fmt::format("{} plot script(s) failed; see their messages above.", failures));
             });
             record["total_seconds"] = std::chrono::duration<double>(Clock::now() - start).count();
             io::write_file_atomically(out / "study.json", record.dump(2) + "\n");
             stage("report", [&] {
-              if (run_script("/usr/bin/python3 " + quoted(report / "make_report.py") + " " + quoted(out) + " >/dev/null") != 0) {
+              if (run_script("/usr/bin/python3 " + quoted(report / "make_report.py") + " " + quoted(out) + " >/dev/null", "report") != 0) {
                 throw std::runtime_error("the report generator failed; see its message above.");
               }
             });

@@ -28,6 +28,20 @@ touch "$work/a-file"
 expect_error unwritable "$work/a-file/dem" -- dem "$study" --quiet --out "$work/a-file/dem"
 expect_error resume-nothing "no checkpoint to resume from" -- dem "$study" --quiet --out "$work/empty" --resume
 
+# Interrupted (SIGINT), the run names the command that goes on from its checkpoint,
+# every option kept (an output folder with a space in it, overrides): followed, it works.
+"$diefill" dem "$study" --quiet --out "$work/stopped run" --set dem.end.time=3.0 --set dem.end.equilibrium=false \
+  --set dem.output.checkpoint_interval=0.02 >"$work/interrupted" 2>&1 & pid=$!
+sleep 1
+kill -INT $pid
+wait $pid
+status=$?
+[ $status -eq 130 ] || fail "interrupted: exit $status, not 130: $(cat "$work/interrupted")"
+hint=$(sed -n 's/.*Go on with: diefill //p' "$work/interrupted")
+[ -n "$hint" ] || fail "interrupted: no resume command: $(cat "$work/interrupted")"
+eval "\"\$diefill\" $hint" >"$work/resumed" 2>&1 || fail "the resume command failed: diefill $hint: $(cat "$work/resumed")"
+grep -q "t = 3 s, ended by time limit reached" "$work/resumed" || fail "the resumed run did not reach 3 s: $(cat "$work/resumed")"
+
 # A damaged checkpoint (a NaN velocity) is refused, naming the folder and the
 # particle, and left as it was.
 cp -r "$work/ok" "$work/damaged"

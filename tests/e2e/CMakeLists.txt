@@ -16,3 +16,7 @@ set_tests_properties(e2e.feed_shoe_column PROPERTIES LABELS "openfoam;e2e" TIMEO
 # --sensitivity: the CFD again at half the cell size and half the time step, compared and reported.
 add_test(NAME e2e.sensitivity COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sensitivity_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
 set_tests_properties(e2e.sensitivity PROPERTIES LABELS "openfoam;e2e" TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# A study killed (SIGKILL) and interrupted (SIGINT) at random moments, then rerun, equals one never interrupted.
+add_test(NAME e2e.interrupted_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupted_study_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
+set_tests_properties(e2e.interrupted_study PROPERTIES LABELS "openfoam;e2e" TIMEOUT 600 SKIP_RETURN_CODE 77)

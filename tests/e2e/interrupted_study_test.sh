@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Shows that a `diefill study` interrupted at a random moment (SIGKILL, then SIGINT
+# to its process group, as a terminal's Ctrl-C sends it) is never taken as done: a
+# plain rerun afterwards gives the same comparison as a run never interrupted. The
+# interrupted runs are `--force` reruns over a finished one, whose stage marks from
+# before must not survive (issue 19). ci-small, interfoam only, shortened runs.
+set -u
+diefill=$1
+source_dir=$2
+. "$source_dir/tests/lib/cli_test_lib.sh"
+require_openfoam
+study="$source_dir/studies/ci-small.toml"
+sets=(--set 'cfd.models=["interfoam"]' --set cfd.end_time=0.3 --set dem.end.time=0.6 --set dem.end.equilibrium=false
+      --quiet)
+
+mkdir -p "$work/whole" && cd "$work/whole" || exit 1
+start=$(date +%s.%N)
+"$diefill" study "$study" "${sets[@]}" >run.log 2>&1 || { cat run.log; echo "FAIL: the uninterrupted study failed"; exit 1; }
+seconds=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
+echo "uninterrupted study: $seconds s"
+
+cp -r "$work/whole" "$work/stopped" && cd "$work/stopped" || exit 1
+RANDOM=19
+# A moment from 0.5 s to 60 % of the uninterrupted run's time: the reruns, with the
+# calibration cached, take about two thirds of it.
+moment() { awk -v s="$seconds" -v r=$((RANDOM % 1000)) 'BEGIN { print 0.5 + (0.6 * s - 0.5) * r / 1000 }'; }
+for signal in KILL INT INT; do
+  at=$(moment)
+  # Its own process group, to signal as a terminal does; SIGINT restored to its default,
+  # which a shell's background job would otherwise ignore.
+  setsid env --default-signal=INT "$diefill" study "$study" "${sets[@]}" --force >"stopped-$signal.log" 2>&1 & pid=$!
+  sleep "$at"
+  stage=$(grep "^== " "stopped-$signal.log" | tail -1)
+  kill -"$signal" -- -"$pid" 2>/dev/null
+  wait "$pid"
+  status=$?
+  echo "SIG$signal at $at s, in '$stage': exit $status"
+  [ "$signal" = INT ] && [ $status -ne 0 ] && [ $status -ne 130 ] && fail "SIGINT: exit $status, not 130"
+done
+"$diefill" study "$study" "${sets[@]}" >rerun.log 2>&1 || { cat rerun.log; echo "FAIL: the rerun failed"; exit 1; }
+
+/usr/bin/python3 - "$work/whole/out/ci-small" "$work/stopped/out/ci-small" <<'PY' || exit 1
+import json, sys
+from pathlib import Path
+whole, stopped = Path(sys.argv[1]), Path(sys.argv[2])
+failures = []
+for name in ("compare/interfoam/metrics.json", "dem/summary.json"):
+    a, b = json.loads((whole / name).read_text()), json.loads((stopped / name).read_text())
+    for k in ("wall_seconds_total", "particle_steps_per_second"):  # timings, not results
+        a.pop(k, None), b.pop(k, None)
+    if a != b:
+        failures.append(f"{name} differs from the uninterrupted run's")
+for name in ("compare/interfoam/profiles.csv", "cfd/interfoam/0.3/alpha.powder"):
+    if (whole / name).exists() and (whole / name).read_bytes() != (stopped / name).read_bytes():
+        failures.append(f"{name} differs from the uninterrupted run's")
+if not (stopped / "report" / "index.html").exists():
+    failures.append("no report after the rerun")
+if failures:
+    print("\n".join("FAIL: " + f for f in failures))
+    sys.exit(1)
+print("the rerun after the interruptions equals the uninterrupted run")
+PY
+finish interrupted-study
