@@ -962,6 +962,15 @@ Study parse_study(const std::string& text, const std::filesystem::path& file, co
   {
     Section s = top.section("study");
     study.name = s.text("name", file.stem().string());
+    // It names the output folder out/NAME: a name, never a path out of out/.
+    const bool control = std::any_of(study.name.begin(), study.name.end(),
+                                     [](char c) { return static_cast<unsigned char>(c) < 0x20 || c == 0x7f; });
+    const bool is_name = !study.name.empty() && study.name != "." && study.name != ".." && !control &&
+                         study.name.find_first_of("/\\") == std::string::npos;
+    if (!is_name) {
+      s.fail("name", fmt::format("the study's name \"{}\" names its output folder out/NAME, so it must be a plain name: "
+                                 "no '/' or '\\', no control character, not empty, '.' or '..'", study.name));
+    }
     study.description = s.text("description", "");
     s.finish();
   }

@@ -51,6 +51,9 @@ grep -q "  interfoam .* kg (1.0000 of the DEM's)" <("$diefill" check "$thesis3d"
   fail "thesis-3d with walls: interfoam does not start with the DEM's mass"
 
 expect_error missing-file "no such study file" -- check "$work/nope.toml"
+# A study's name names its output folder out/NAME: never a path out of it.
+expect_error escaping-name "study.name = '\.\./escape': .*must be a plain name" -- check "$model1" --set 'study.name="../escape"'
+expect_error absolute-name "study.name = '/tmp/x': .*must be a plain name" -- check "$model1" --set 'study.name="/tmp/x"'
 expect_error unknown-override "unknown key powder.frction" -- check "$model1" --set powder.frction=0.2
 expect_error bad-override "powder.friction = -1" -- check "$model1" --set powder.friction=-1
 expect_error malformed-override "section.key=value" -- check "$model1" --set powder.friction
