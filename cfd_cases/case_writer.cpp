@@ -9,6 +9,7 @@
 
 #include "geometry/study_file.hpp"
 #include "io/atomic_write.hpp"
+#include "io/output_folder.hpp"
 
 namespace diefill::cfd {
 
@@ -58,13 +59,17 @@ void prepare_folder(const fs::path& dir) {
     if (!fs::is_directory(dir, ec)) {
       throw std::runtime_error(dir.string() + ": exists and is not a folder; choose another --out.");
     }
-    const bool empty = fs::is_empty(dir, ec);
-    if (!empty && !fs::exists(dir / kStudyFile)) {
+    if (!io::holds_only_folder_files(dir) && !is_case_folder(dir)) {
       throw std::runtime_error(dir.string() + ": is not empty and holds no DieFill case (no " + kStudyFile +
                                "); refusing to overwrite it. Choose another --out or empty it.");
     }
-    fs::remove_all(dir, ec);
-    if (ec) throw std::runtime_error(dir.string() + ": cannot remove the old case: " + ec.message() + ".");
+    // The old case goes; an io::OutputFolder's lock and mark stay (the run writing this case may hold them).
+    for (const auto& entry : fs::directory_iterator(dir, ec)) {
+      const std::string name = entry.path().filename().string();
+      if (name == io::OutputFolder::kLockFile || name == io::OutputFolder::kMarkFile) continue;
+      fs::remove_all(entry.path(), ec);
+      if (ec) throw std::runtime_error(dir.string() + ": cannot remove the old case: " + ec.message() + ".");
+    }
   }
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error(dir.string() + ": cannot create the case folder: " + ec.message() + ".");
@@ -135,6 +140,8 @@ std::string case_geometry(const Study& study) {
   if (!study.die.is_3d()) return "2D";
   return study.die.periodic_depth ? "2D, a slice of the DEM's periodic depth" : "3D, front and back walls";
 }
+
+bool is_case_folder(const fs::path& dir) { return fs::exists(dir / kStudyFile); }
 
 CaseInfo write_case(const Study& study, const std::string& model_name, const fs::path& case_dir,
                     const CaseOptions& options) {

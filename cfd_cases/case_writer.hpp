@@ -53,6 +53,9 @@ double case_depth(const Study& study);
 // depth" or "3D, front and back walls".
 std::string case_geometry(const Study& study);
 
+// Whether `dir` holds a case DieFill wrote (its diefill-study.toml).
+bool is_case_folder(const std::filesystem::path& dir);
+
 // Writes the case for `model` into `case_dir`. An existing DieFill case there
 // is replaced; any other non-empty folder is refused. Throws std::runtime_error.
 CaseInfo write_case(const Study& study, const std::string& model, const std::filesystem::path& case_dir,

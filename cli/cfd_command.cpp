@@ -8,6 +8,7 @@
 #include "cfd_cases/runner.hpp"
 #include "cli/commands.hpp"
 #include "dem/generation.hpp"
+#include "io/output_folder.hpp"
 
 namespace diefill::cli {
 
@@ -48,6 +49,8 @@ Command add_cfd_command(CLI::App& app) {
             // The cases start with the DEM's powder: the particles it generates.
             const double powder_solid_area = dem::generated_solid_area(study);
             for (const std::string& m : models) {
+              // Held while the case is written and run: no other run writes into it meanwhile.
+              const io::OutputFolder folder(root / m, io::this_command(), cfd::is_case_folder);
               const cfd::CaseInfo info = cfd::write_case(study, m, root / m, {options->processors, powder_solid_area});
               if (options->generate_only) {
                 fmt::print("CFD {} {}: case written to {} ({} cells, {}); run it with {}/Allrun\n", study.name, m,

@@ -23,6 +23,7 @@
 #include "compare/sensitivity.hpp"
 #include "dem/io/run.hpp"
 #include "io/atomic_write.hpp"
+#include "io/output_folder.hpp"
 
 namespace diefill::cli {
 
@@ -59,6 +60,14 @@ class Stages {
   fs::path dir_;
   std::string fingerprint_;
 };
+
+// A study's outputs, or those of diefill dem, cfd or calibrate run on it alone (before io::OutputFolder's mark).
+bool holds_study_output(const fs::path& dir) {
+  for (const char* part : {"study.toml", ".stages", "calibrate", "dem", "cfd", "compare"}) {
+    if (fs::exists(dir / part)) return true;
+  }
+  return false;
+}
 
 // What an interrupted stage leaves: no mark, so the same command runs it again.
 std::string interrupted_stage(const std::string& stage) {
@@ -120,6 +129,8 @@ Command add_study_command(CLI::App& app) {
             using Clock = std::chrono::steady_clock;
             const auto start = Clock::now();
             const Study loaded = options->study.load();
+            // Held to the end: a second study of the same name waits for this one to end.
+            const io::OutputFolder folder(fs::path("out") / loaded.name, io::this_command(), holds_study_output);
             // The continuum models' constants the study leaves unset, measured on its
             // powder (cached in out/STUDY/calibrate/ for as long as the powder is the same).
             fmt::print("== calibrate\n");
@@ -199,6 +210,7 @@ Command add_study_command(CLI::App& app) {
             for (const std::string& model : cfd_models) {
               upstream_ran = options->force;  // CFD models do not depend on DEM
               stage("cfd-" + model, [&] {
+                const io::OutputFolder case_folder(out / "cfd" / model, io::this_command(), cfd::is_case_folder);
                 const cfd::CaseInfo info = cfd::write_case(study, model, out / "cfd" / model, {1, dem::generated_solid_area(study)});
                 cfd::RunOptions run;
                 run.quiet = options->quiet;

@@ -1,6 +1,7 @@
 # File helpers every pipeline uses: atomic writes and a small HDF5 layer.
 add_library(diefill_io
   atomic_write.cpp
+  output_folder.cpp
   hdf5.cpp
 )
 add_library(diefill::io ALIAS diefill_io)

@@ -17,6 +17,7 @@
 #include "dem/io/wall_output.hpp"
 #include "dem/simulation.hpp"
 #include "io/atomic_write.hpp"
+#include "io/output_folder.hpp"
 
 namespace diefill::dem {
 
@@ -42,18 +43,15 @@ extern "C" void on_stop_signal(int signal) { stop_signal = signal; }
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
-// Fails early, with the folder's name, when the output cannot be written.
+// A DEM output of a version before io::OutputFolder's mark.
+bool holds_dem_output(const std::filesystem::path& dir) {
+  return std::filesystem::exists(dir / "summary.json") || std::filesystem::exists(dir / "checkpoint.h5") ||
+         std::filesystem::is_directory(dir / "frames");
+}
+
+// Clears what a run of ours left in the folder this run holds (io::OutputFolder).
 void prepare_output(const std::filesystem::path& dir, bool resume) {
   std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec) throw std::runtime_error("cannot create the output folder " + dir.string() + ": " + ec.message() + ".");
-  const auto probe = dir / ".write-test";
-  try {
-    io::write_file_atomically(probe, "");
-  } catch (const std::exception&) {
-    throw std::runtime_error("the output folder " + dir.string() + " is not writable; give another with --out.");
-  }
-  std::filesystem::remove(probe, ec);
   // A killed run may leave temporaries (never a half-written file under a final name).
   for (const auto& sub : {dir, dir / "frames", dir / "vtk"}) {
     if (!std::filesystem::is_directory(sub, ec)) continue;
@@ -250,6 +248,8 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
 
 RunSummary run_study(const Study& study, const RunOptions& options) {
   check_resources(study, options.out_dir);  // before anything is allocated or written
+  // Held to the end of the run: no other run writes into this folder meanwhile.
+  const io::OutputFolder folder(options.out_dir, io::this_command(), holds_dem_output);
   prepare_output(options.out_dir, options.resume);
   return study.die.is_3d() ? run_dem<3>(study, options) : run_dem<2>(study, options);
 }

@@ -18,7 +18,7 @@ done
 
 expect_error unknown-model "unknown CFD model 'vof'" -- cfd "$study" --generate-only --model vof --out "$work/x"
 mkdir -p "$work/mine/interfoam" && touch "$work/mine/interfoam/notes.txt"
-expect_error not-a-case "holds no DieFill case" -- cfd "$study" --generate-only --model interfoam --out "$work/mine"
+expect_error not-a-case "is not empty and was not written by diefill" -- cfd "$study" --generate-only --model interfoam --out "$work/mine"
 [ -f "$work/mine/interfoam/notes.txt" ] || fail "not-a-case: the folder was touched"
 expect_error bad-set "cfd.time_step" -- cfd "$study" --generate-only --set cfd.time_step=-1 --out "$work/y"
 

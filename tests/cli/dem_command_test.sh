@@ -42,6 +42,20 @@ hint=$(sed -n 's/.*Go on with: diefill //p' "$work/interrupted")
 eval "\"\$diefill\" $hint" >"$work/resumed" 2>&1 || fail "the resume command failed: diefill $hint: $(cat "$work/resumed")"
 grep -q "t = 3 s, ended by time limit reached" "$work/resumed" || fail "the resumed run did not reach 3 s: $(cat "$work/resumed")"
 
+# Two runs into one folder: the second is refused at once, naming the first's pid and
+# command, and the first runs to its end undisturbed.
+"$diefill" dem "$study" --quiet --out "$work/shared" --set dem.end.time=2.0 --set dem.end.equilibrium=false \
+  >"$work/first" 2>&1 & first=$!
+for _ in $(seq 100); do [ -s "$work/shared/.diefill-lock" ] && break; sleep 0.05; done
+expect_error folder-in-use "shared is in use by another run \(pid $first: .*diefill dem .*--out $work/shared" -- \
+  dem "$study" --quiet --out "$work/shared" --set powder.friction=0.5
+wait $first || fail "folder-in-use: the first run failed: $(cat "$work/first")"
+grep -q "t = 2 s" "$work/first" || fail "folder-in-use: the first run did not reach its end: $(cat "$work/first")"
+# A folder the user made, holding their files: refused, and nothing in it touched or added.
+mkdir -p "$work/mine" && echo "my notes" >"$work/mine/notes.txt"
+expect_error foreign-folder "mine is not empty and was not written by diefill" -- dem "$study" --quiet --out "$work/mine"
+[ "$(ls -A "$work/mine")" = "notes.txt" ] || fail "foreign-folder: the folder was changed: $(ls -A "$work/mine")"
+
 # A damaged checkpoint (a NaN velocity) is refused, naming the folder and the
 # particle, and left as it was.
 cp -r "$work/ok" "$work/damaged"

@@ -43,7 +43,7 @@ for folder, _, files in os.walk(root):
             elif f.endswith((".vtp", ".vti", ".pvd")):
                 if not open(path, "rb").read().rstrip().endswith(b"</VTKFile>"):
                     problems.append(f"{rel}: a truncated ParaView file")
-            elif reference and f != ".write-test":
+            elif reference and f != ".diefill-lock":  # the lock names its holder's pid
                 other = os.path.join(reference, rel)
                 if not os.path.exists(other) or open(other, "rb").read() != open(path, "rb").read():
                     problems.append(f"{rel}: differs from the file a run with room writes")
