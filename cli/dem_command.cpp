@@ -16,6 +16,7 @@ struct DemOptions {
   std::string out;
   int threads = 1;
   bool resume = false;
+  double extend_to = 0.0;  // s; > 0: --extend-to
   bool quiet = false;
 };
 
@@ -40,8 +41,18 @@ Command add_dem_command(CLI::App& app) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   sub->add_flag("--resume", options->resume, "Go on from the last checkpoint of a killed or interrupted run");
+  sub->add_option("--extend-to", options->extend_to,
+                  "Go on from the last checkpoint of a finished (or stopped) run to this simulated time, s, whatever "
+                  "its equilibrium: --resume with dem.end.time=T and dem.end.equilibrium=false")
+      ->check(CLI::PositiveNumber);
   sub->add_flag("--quiet", options->quiet, "No progress line");
   return {sub, [options] {
+            if (options->extend_to > 0.0) {
+              options->study.assignments.push_back(fmt::format("dem.end.time={}", options->extend_to));
+              options->study.assignments.push_back("dem.end.equilibrium=false");
+              options->resume = true;
+              options->extend_to = 0.0;  // now overrides: the resume hint repeats them with --resume
+            }
             const Study study = options->study.load();
             dem::RunOptions run;
             run.out_dir = options->out.empty() ? std::filesystem::path("out") / study.name / "dem" : std::filesystem::path(options->out);

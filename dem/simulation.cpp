@@ -1027,6 +1027,17 @@ void Simulation<dim>::measure_balance() {
 }
 
 template <int dim>
+void Simulation<dim>::reconsider_end() {
+  end_reason_ = EndReason::running;
+  const DemEnd& end = settings_.end;
+  if (end.cycles > 0 && cycle_ >= end.cycles) {
+    end_reason_ = EndReason::cycles;
+  } else if (end.time > 0.0 && time_ + 1e-6 * dt_ >= end.time) {
+    end_reason_ = EndReason::time;
+  }
+}
+
+template <int dim>
 void Simulation<dim>::update_end_reason() {
   const DemEnd& end = settings_.end;
   const Balance& b = balance_;

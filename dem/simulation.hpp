@@ -87,6 +87,10 @@ class Simulation {
   long neighbour_builds() const { return neighbour_builds_; }
   double dt() const { return dt_; }  // the step the next cycle takes
   EndReason end_reason() const { return end_reason_; }
+  // After restore(): the run's end judged again by this simulation's end limits,
+  // which may lie past the checkpoint's (a finished run extended): running unless
+  // its cycle or time limit is already reached. Equilibrium is judged at the next step.
+  void reconsider_end();
   const Balance& balance() const { return balance_; }
   // Translational plus rotational, from the half-step velocities.
   double kinetic_energy() const;

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <map>
 #include <cctype>
 #include <cstring>
 #include <cmath>
@@ -931,6 +932,54 @@ std::vector<long> Study::history_ids() const {
   std::sort(ids.begin(), ids.end());
   ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
   return ids;
+}
+
+namespace {
+
+// Every leaf of a TOML table as "a.b.c" -> its value's TOML text (arrays whole).
+void flatten(const toml::table& table, const std::string& prefix, std::map<std::string, std::string>& out) {
+  for (const auto& [key, node] : table) {
+    const std::string path = prefix.empty() ? std::string(key.str()) : prefix + "." + std::string(key.str());
+    if (const toml::table* sub = node.as_table()) {
+      flatten(*sub, path, out);
+    } else if (const auto* number = node.as_floating_point()) {
+      out[path] = fmt::format("{}", number->get());  // the shortest text that reads back the same
+    } else {
+      std::ostringstream text;
+      node.visit([&](const auto& value) { text << value; });
+      out[path] = text.str();
+    }
+  }
+}
+
+std::map<std::string, std::string> flattened(const std::string& resolved, const char* which) {
+  try {
+    std::map<std::string, std::string> out;
+    flatten(toml::parse(resolved), "", out);
+    return out;
+  } catch (const toml::parse_error& e) {
+    throw StudyError(fmt::format("the {} study is not valid TOML: {}", which, e.description()));
+  }
+}
+
+}  // namespace
+
+std::vector<KeyChange> study_changes(const std::string& resolved_before, const std::string& resolved_after) {
+  const auto before = flattened(resolved_before, "earlier"), after = flattened(resolved_after, "later");
+  std::vector<KeyChange> changes;
+  for (const auto& [key, value] : before) {
+    const auto other = after.find(key);
+    if (other == after.end()) {
+      changes.push_back({key, value, "(none)"});
+    } else if (other->second != value) {
+      changes.push_back({key, value, other->second});
+    }
+  }
+  for (const auto& [key, value] : after) {
+    if (!before.count(key)) changes.push_back({key, "(none)", value});
+  }
+  std::sort(changes.begin(), changes.end(), [](const KeyChange& a, const KeyChange& b) { return a.key < b.key; });
+  return changes;
 }
 
 Override Override::parse(const std::string& assignment) {

@@ -35,4 +35,12 @@ Study parse_study(const std::string& text, const std::filesystem::path& file,
 // same Study.
 std::string to_toml(const Study& study);
 
+// One key whose value differs between two resolved studies (to_toml's text).
+struct KeyChange {
+  std::string key;            // "powder.friction"
+  std::string before, after;  // TOML values; "(none)" where one study lacks the key
+};
+// Every differing key, in key order. Throws StudyError when a text is no TOML.
+std::vector<KeyChange> study_changes(const std::string& resolved_before, const std::string& resolved_after);
+
 }  // namespace diefill

@@ -128,6 +128,7 @@ void write_checkpoint(const std::filesystem::path& dem_dir, const Checkpoint<dim
   io::write_hdf5_atomically(incoming, [&](io::Hdf5File& f) {
     f.set_attribute("/", "format", std::string(kFormat));
     f.set_attribute("/", "study_text", c.study_text);
+    f.set_attribute("/", "study_resolved", c.study_resolved);
     f.set_attribute("/", "dimension", int64_t{dim});
     f.set_attribute("/", "time", s.time);
     f.set_attribute("/", "cycle", int64_t{s.cycle});
@@ -201,6 +202,7 @@ Checkpoint<dim> read_checkpoint(const std::filesystem::path& dem_dir) {
   Checkpoint<dim> c;
   auto& s = c.state;
   c.study_text = f.string_attribute("/", "study_text");
+  if (f.has_attribute("/", "study_resolved")) c.study_resolved = f.string_attribute("/", "study_resolved");
   s.time = f.double_attribute("/", "time");
   s.cycle = static_cast<long>(f.integer_attribute("/", "cycle"));
   s.dt = f.double_attribute("/", "dt");

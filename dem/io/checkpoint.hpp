@@ -19,7 +19,8 @@ struct Checkpoint {
   long last_frame_cycle = -1;        // cycle of the last frame written (-1: none)
   std::vector<double> frame_times;   // times of the frames written so far
   double next_checkpoint_time = 0.0;
-  std::string study_text;            // the study it belongs to (resume refuses another)
+  std::string study_text;            // the study it belongs to, as given (file text and --set)
+  std::string study_resolved;        // and resolved (to_toml): resume compares it key by key; "" before it was kept
   double wall_seconds = 0.0;         // run time so far, for the summary
 };
 

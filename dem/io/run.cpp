@@ -1,6 +1,7 @@
 #include "dem/io/run.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -16,6 +17,7 @@
 #include "dem/io/resources.hpp"
 #include "dem/io/wall_output.hpp"
 #include "dem/simulation.hpp"
+#include "geometry/study_file.hpp"
 #include "io/atomic_write.hpp"
 #include "io/output_folder.hpp"
 
@@ -47,6 +49,44 @@ double seconds_since(Clock::time_point start) { return std::chrono::duration<dou
 bool holds_dem_output(const std::filesystem::path& dir) {
   return std::filesystem::exists(dir / "summary.json") || std::filesystem::exists(dir / "checkpoint.h5") ||
          std::filesystem::is_directory(dir / "frames");
+}
+
+// Keys a resumed run may change: they do not alter the trajectory up to the
+// checkpoint (when it ends, what it writes and measures, what the CFD and the
+// comparison do). Anything else (the die, the powder, the seed, the time step,
+// the sampled histories) would make a run no uninterrupted run could give.
+bool may_change_on_resume(const std::string& key) {
+  for (const char* prefix : {"study.description", "dem.end.", "dem.output.", "dem.measure.", "dem.replicates", "cfd.",
+                             "compare.", "metrics."}) {
+    if (key.rfind(prefix, 0) == 0) return true;
+  }
+  return false;
+}
+
+// Throws, naming each key, unless `study` differs from the checkpoint's only in such keys.
+void refuse_another_trajectory(const std::filesystem::path& dir, const std::string& checkpoint_resolved,
+                               const Study& study) {
+  if (checkpoint_resolved.empty()) {  // a checkpoint of a version that kept only the text
+    throw std::runtime_error("the checkpoint in " + dir.string() + " belongs to another version of study " + study.name +
+                             " (its text or --set overrides differ); run without --resume to start afresh.");
+  }
+  std::vector<std::string> refused;
+  for (const KeyChange& c : study_changes(checkpoint_resolved, to_toml(study))) {
+    if (!may_change_on_resume(c.key)) refused.push_back(fmt::format("{}: {} in the checkpoint, {} now", c.key, c.before, c.after));
+  }
+  if (refused.empty()) return;
+  throw std::runtime_error(fmt::format(
+      "cannot resume from the checkpoint in {}: {} would change the run so far ({}). Only dem.end, dem.output, "
+      "dem.measure, dem.replicates, cfd, compare, metrics and the description may change on --resume; run without "
+      "--resume to start afresh.", dir.string(), refused.size() == 1 ? "a key" : fmt::format("{} keys", refused.size()),
+      fmt::join(refused, "; ")));
+}
+
+bool end_limits_changed(const std::string& checkpoint_resolved, const Study& study) {
+  for (const KeyChange& c : study_changes(checkpoint_resolved, to_toml(study))) {
+    if (c.key.rfind("dem.end.", 0) == 0) return true;
+  }
+  return false;
 }
 
 // Clears what a run of ours left in the folder this run holds (io::OutputFolder).
@@ -125,18 +165,22 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
   Simulation<dim> sim(study);
   Checkpoint<dim> book;  // output bookkeeping, saved with every checkpoint
   book.study_text = study.text;
+  book.study_resolved = to_toml(study);
   book.next_checkpoint_time = study.dem.output.checkpoint_interval;
   if (options.resume) {
     book = read_checkpoint<dim>(dir);
-    if (book.study_text != study.text) {
-      throw std::runtime_error("the checkpoint in " + dir.string() + " belongs to another version of study " +
-                               study.name + " (its text or --set overrides differ); run without --resume to start afresh.");
-    }
+    if (book.study_text != study.text) refuse_another_trajectory(dir, book.study_resolved, study);
+    const bool ends_moved = book.study_text != study.text && end_limits_changed(book.study_resolved, study);
+    book.study_text = study.text;  // the next resume compares with this version
+    book.study_resolved = to_toml(study);
     try {
       sim.restore(book.state);
     } catch (const std::runtime_error& e) {
       throw std::runtime_error("cannot resume from the checkpoint in " + dir.string() + ": " + e.what());
     }
+    // The end limits moved (--extend-to): a finished run goes on if they allow it.
+    // Unchanged, a finished run stays finished: resuming it adds nothing.
+    if (ends_moved) sim.reconsider_end();
   }
   sim.set_threads(options.threads);
   // Samples at the checkpoint's own cycle are taken again in the pass below.

@@ -56,6 +56,37 @@ mkdir -p "$work/mine" && echo "my notes" >"$work/mine/notes.txt"
 expect_error foreign-folder "mine is not empty and was not written by diefill" -- dem "$study" --quiet --out "$work/mine"
 [ "$(ls -A "$work/mine")" = "notes.txt" ] || fail "foreign-folder: the folder was changed: $(ls -A "$work/mine")"
 
+# --extend-to: a finished run goes on to a later time, frame for frame and bit for bit
+# the run that went there at once.
+short=(--quiet --set dem.end.time=0.5 --set dem.end.equilibrium=false --set dem.output.vtk=false)
+long=(--quiet --set dem.end.time=1.0 --set dem.end.equilibrium=false --set dem.output.vtk=false)
+"$diefill" dem "$study" "${short[@]}" --out "$work/extended" >/dev/null || fail "extend: the short run failed"
+"$diefill" dem "$study" "${short[@]}" --out "$work/extended" --extend-to 1.0 >"$work/extend.log" 2>&1 ||
+  fail "extend: --extend-to failed: $(cat "$work/extend.log")"
+grep -q "t = 1 s, ended by time limit reached" "$work/extend.log" || fail "extend: did not reach 1 s: $(cat "$work/extend.log")"
+"$diefill" dem "$study" "${long[@]}" --out "$work/at-once" >/dev/null || fail "extend: the long run failed"
+/usr/bin/python3 - "$work/at-once" "$work/extended" <<'PY' || fail "extend: the extended run differs from the run that went there at once"
+import glob, os, sys, h5py, numpy as np
+a, b = sys.argv[1], sys.argv[2]
+names = sorted(os.path.basename(p) for p in glob.glob(a + "/frames/*.h5"))
+if names != sorted(os.path.basename(p) for p in glob.glob(b + "/frames/*.h5")):
+    sys.exit("the frames differ in number or name")
+for name in names:
+    fa, fb = h5py.File(f"{a}/frames/{name}", "r"), h5py.File(f"{b}/frames/{name}", "r")
+    for key in ("particles/position", "particles/velocity", "contacts/normal_force"):
+        if not np.array_equal(fa[key][:], fb[key][:]):
+            sys.exit(f"{name} {key} differs")
+PY
+# A resume that would change the run so far is refused, naming the key and both values;
+# one that changes nothing of it (a comment in the study file) goes on, and, its end
+# limits as before, a finished run stays finished.
+expect_error resume-changed-powder "powder.friction: 0.1 in the checkpoint, 0.5 now" -- \
+  dem "$study" "${long[@]}" --out "$work/extended" --resume --set powder.friction=0.5
+{ cat "$study"; echo "# a note added after the run"; } >"$work/commented.toml"
+"$diefill" dem "$work/commented.toml" "${long[@]}" --out "$work/extended" --resume >"$work/commented.log" 2>&1 ||
+  fail "resume-comment: refused: $(cat "$work/commented.log")"
+grep -q "t = 1 s" "$work/commented.log" || fail "resume-comment: the finished run moved: $(cat "$work/commented.log")"
+
 # A damaged checkpoint (a NaN velocity) is refused, naming the folder and the
 # particle, and left as it was.
 cp -r "$work/ok" "$work/damaged"

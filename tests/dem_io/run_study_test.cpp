@@ -174,11 +174,15 @@ TEST(RunStudy, ResumeRefusesAnotherStudyAndMissingCheckpoints) {
   EXPECT_THROW(run_study(ci_study(), {dir, true, true}), std::runtime_error);  // nothing to resume
   run_study(ci_study({Override::parse("dem.end.cycles=200")}), {dir, false, true});
   try {
-    run_study(ci_study({Override::parse("dem.end.cycles=300")}), {dir, true, true});
+    // Another powder: a run no uninterrupted one could give. Refused, naming the key.
+    run_study(ci_study({Override::parse("dem.end.cycles=200"), Override::parse("powder.friction=0.3")}), {dir, true, true});
     FAIL() << "resumed a checkpoint of another study";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("another version"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("powder.friction: 0.1 in the checkpoint, 0.3 now"), std::string::npos) << e.what();
   }
+  // Another end limit leaves the run so far as it was: it goes on to the new one.
+  const RunSummary longer = run_study(ci_study({Override::parse("dem.end.cycles=300")}), {dir, true, true});
+  EXPECT_EQ(longer.cycles, 300);
 }
 
 TEST(RunStudy, UnwritableOutputFolderIsReported) {

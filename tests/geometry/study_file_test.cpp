@@ -87,6 +87,29 @@ std::string ci_small_text() {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
+TEST(StudyFile, StudyChangesNameEachDifferingKeyAndNothingElse) {
+  // What --resume judges by: a comment or another file name changes no key; one
+  // override changes exactly its key, both values in their shortest text.
+  const std::string text = ci_small_text();
+  const std::string base = to_toml(parse_study(text, "a.toml"));
+  EXPECT_TRUE(study_changes(base, to_toml(parse_study(text + "\n# a comment\n", "b.toml"))).empty());
+  const auto changes = study_changes(base, to_toml(parse_study(text, "a.toml", {{"powder.friction", "0.25"},
+                                                                                {"dem.end.time", "3"}})));
+  ASSERT_EQ(changes.size(), 2u);
+  EXPECT_EQ(changes[0].key, "dem.end.time");
+  EXPECT_EQ(changes[0].before, "2");
+  EXPECT_EQ(changes[0].after, "3");
+  EXPECT_EQ(changes[1].key, "powder.friction");
+  EXPECT_EQ(changes[1].before, "0.1");
+  EXPECT_EQ(changes[1].after, "0.25");
+  // A key only one of them has.
+  const auto added = study_changes("[a]\nx = 1\n", "[a]\nx = 1\ny = [1, 2]\n");
+  ASSERT_EQ(added.size(), 1u);
+  EXPECT_EQ(added[0].key, "a.y");
+  EXPECT_EQ(added[0].before, "(none)");
+  EXPECT_THROW(study_changes("x = ", base), StudyError);
+}
+
 TEST(StudyFile, ThreeDimensionalDieKeys) {
   const Study s = load_study(kSource + "/studies/ci-small.toml",
                              {Override::parse("die.depth=0.03"), Override::parse("die.front_back=periodic"),
