@@ -49,7 +49,7 @@ Command add_calibrate_command(CLI::App& app) {
                    "of repose, short DEM runs) into out/STUDY/calibrate/calibration.json");
   options->study.add_to(*sub);
   sub->add_flag("--force", options->force, "Measure again even if a calibration of this powder exists");
-  sub->add_option("--threads", options->threads, "DEM solver threads")->check(CLI::PositiveNumber)->capture_default_str();
+  sub->add_option("--threads", options->threads, "DEM solver threads")->check(whole_count(1024))->capture_default_str();
   sub->add_flag("--quiet", options->quiet, "No progress lines");
   return {sub, [options] {
             const Study study = options->study.load();

@@ -35,7 +35,7 @@ Command add_cfd_command(CLI::App& app) {
                   "Model to run, instead of the study's cfd.models (repeatable): interfoam, kinetic, mixing");
   sub->add_option("--out", options->out, "Folder that holds one case per model (default: out/STUDY/cfd)");
   sub->add_option("--np", options->processors, "Processes: > 1 decomposes the case and runs the solver with mpirun")
-      ->check(CLI::PositiveNumber)
+      ->check(whole_count(1024))
       ->capture_default_str();
   sub->add_flag("--generate-only", options->generate_only, "Write the cases, do not run them (run one with its ./Allrun)");
   sub->add_flag("--quiet", options->quiet, "No progress line");

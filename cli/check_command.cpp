@@ -162,6 +162,11 @@ Command add_check_command(CLI::App& app) {
               print_summary(study, options->packing);
             }
             if (!options->svg.empty()) {
+              std::error_code ec;
+              if (std::filesystem::equivalent(options->svg, options->study.file, ec)) {
+                throw std::runtime_error(fmt::format("--svg {}: that is the study file itself; drawing there would "
+                                                     "replace the study. Give the drawing another name.", options->svg));
+              }
               io::write_file_atomically(options->svg, geometry::die_svg(study));
               if (!options->print) fmt::print("Drew the die to {}\n", options->svg);
             }

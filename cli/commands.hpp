@@ -27,6 +27,12 @@ struct StudyOptions {
   std::string command_words() const;
 };
 
+// Option checks whose messages say what is allowed (CLI11's PositiveNumber
+// prints the whole range of a double): a whole count from 1 to `most`, and a
+// finite number > 0.
+CLI::Validator whole_count(int most);
+CLI::Validator positive_number();
+
 // A run stopped by SIGINT or SIGTERM: main prints it and exits 130, as a shell does.
 struct Interrupted : std::runtime_error {
   using std::runtime_error::runtime_error;

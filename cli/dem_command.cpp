@@ -38,13 +38,13 @@ Command add_dem_command(CLI::App& app) {
   sub->add_option("--out", options->out, "Output folder (default: out/STUDY/dem)");
   sub->add_option("--threads", options->threads,
                   "Threads for the solver (OpenMP); the result is bit-identical for any count")
-      ->check(CLI::PositiveNumber)
+      ->check(whole_count(1024))
       ->capture_default_str();
   sub->add_flag("--resume", options->resume, "Go on from the last checkpoint of a killed or interrupted run");
   sub->add_option("--extend-to", options->extend_to,
                   "Go on from the last checkpoint of a finished (or stopped) run to this simulated time, s, whatever "
                   "its equilibrium: --resume with dem.end.time=T and dem.end.equilibrium=false")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   sub->add_flag("--quiet", options->quiet, "No progress line");
   return {sub, [options] {
             if (options->extend_to > 0.0) {

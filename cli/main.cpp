@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
 #include <exception>
 
 #include "cli/commands.hpp"
@@ -24,6 +25,42 @@ std::string StudyOptions::command_words() const {
   std::string words = shell_word(file);
   for (const std::string& a : assignments) words += " --set " + shell_word(a);
   return words;
+}
+
+CLI::Validator whole_count(int most) {
+  return CLI::Validator(
+      [most](std::string& text) -> std::string {
+        std::size_t used = 0;
+        long value = 0;
+        try {
+          value = std::stol(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != text.size() || value < 1 || value > most) {
+          return fmt::format("must be a whole number from 1 to {}, not {}", most, text);
+        }
+        return "";
+      },
+      fmt::format("1-{}", most));
+}
+
+CLI::Validator positive_number() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        std::size_t used = 0;
+        double value = 0.0;
+        try {
+          value = std::stod(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used != text.size() || !std::isfinite(value) || !(value > 0.0)) {
+          return fmt::format("must be a number > 0, not {}", text);
+        }
+        return "";
+      },
+      "> 0");
 }
 
 std::string shell_word(const std::string& word) {

@@ -55,6 +55,13 @@ CompareSummary run_compare(const Study& study, CompareOptions o) {
   // that (not nearest T on its own), so the two states are as close in time as
   // the outputs allow. Without T: each method's final state.
   const CfdResult cfd = read_openfoam_case(o.cfd_case, o.time);
+  // A time past what the case holds would silently be its last state.
+  const double last = cfd.times.back(), first = cfd.times.front();
+  if (o.time >= 0.0 && (o.time > last * (1.0 + 1e-9) + 1e-12 || o.time < first * (1.0 - 1e-9) - 1e-12)) {
+    throw std::runtime_error(fmt::format("--time {:g}: the CFD case {} holds times {:g} to {:g} s only; give a time "
+                                         "in that range, or none for each method's final state.",
+                                         o.time, o.cfd_case.string(), first, last));
+  }
   const DemFrame dem = read_dem_frame(o.dem_dir, o.time < 0.0 ? -1.0 : cfd.time);
   const GridFields fields = build_grid_fields(study, dem, cfd, phases);
   const std::optional<cfd::CaseInfo> info = case_info_if_written(o.cfd_case);

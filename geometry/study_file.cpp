@@ -119,7 +119,8 @@ class Section {
     }
     if (!node->is_number()) fail(key, "must be a number (" + allowed + ").");
     const double v = node->is_integer() ? static_cast<double>(*node->value<int64_t>()) : *node->value<double>();
-    if (!std::isfinite(v) || !ok(v)) fail(key, "out of range: " + allowed + ".");
+    if (!std::isfinite(v)) fail(key, "must be a finite number (" + allowed + ").");
+    if (!ok(v)) fail(key, "out of range: " + allowed + ".");
     return v;
   }
 
@@ -130,9 +131,14 @@ class Section {
       if (!fallback) fail_missing(key, allowed);
       return *fallback;
     }
-    if (!node->is_integer()) fail(key, "must be a whole number (" + allowed + ").");
-    const int64_t v = *node->value<int64_t>();
-    if (v < min || v > max) fail(key, "out of range: " + allowed + ".");
+    // A whole number written as a float (1e3, 200.0) is that number.
+    const bool whole_float = node->is_floating_point() && std::isfinite(*node->value<double>()) &&
+                             std::floor(*node->value<double>()) == *node->value<double>() &&
+                             std::abs(*node->value<double>()) < 9.0e18;
+    if (!node->is_integer() && !whole_float) fail(key, "must be a whole number (" + allowed + ").");
+    const int64_t v = node->is_integer() ? *node->value<int64_t>() : static_cast<int64_t>(*node->value<double>());
+    if (v < min) fail(key, "out of range: " + allowed + ".");
+    if (v > max) fail(key, fmt::format("out of range: {}, at most {}.", allowed, max));
     return static_cast<long>(v);
   }
 

@@ -61,6 +61,10 @@ printf '[die]\noutline = [[0,0],[1,0],[1,1]]\n' >"$work/open.toml"
 expect_error not-closed "open.toml.*not closed" -- check "$work/open.toml"
 sed 's/\[0.34, 0.25\],  # 7/[0.34, 0.26],  # 7/' "$model1" >"$work/slanted.toml"
 expect_error slanted "slanted.toml:.*edge 7.*not axis-parallel" -- check "$work/slanted.toml"
+# Drawing onto the study file itself is refused, and the study kept.
+cp "$model1" "$work/keep.toml"
+expect_error svg-onto-study "--svg .*keep.toml: that is the study file itself" -- check "$work/keep.toml" --svg "$work/keep.toml"
+cmp -s "$model1" "$work/keep.toml" || fail "svg-onto-study: the study file was changed"
 # An unwritable SVG path is reported and nothing is left behind.
 expect_error unwritable-svg "cannot write $work/no/such/dir/die.svg" -- check "$model1" --svg "$work/no/such/dir/die.svg"
 [ -z "$(ls "$work" | grep '\.tmp\.')" ] || fail "a temporary file was left behind"

@@ -26,6 +26,8 @@ expect_error leak "left the die .* open edge 10" -- \
   dem "$study" --quiet --out "$work/leak" --set 'die.open_edges=[9, 10]'
 touch "$work/a-file"
 expect_error unwritable "$work/a-file/dem" -- dem "$study" --quiet --out "$work/a-file/dem"
+expect_error threads-zero "--threads: must be a whole number from 1 to 1024, not 0" -- dem "$study" --threads 0
+expect_error extend-to-zero "--extend-to: must be a number > 0, not 0" -- dem "$study" --extend-to 0
 expect_error resume-nothing "no checkpoint to resume from" -- dem "$study" --quiet --out "$work/empty" --resume
 
 # Interrupted (SIGINT), the run names the command that goes on from its checkpoint,
@@ -47,8 +49,12 @@ grep -q "t = 3 s, ended by time limit reached" "$work/resumed" || fail "the resu
 "$diefill" dem "$study" --quiet --out "$work/shared" --set dem.end.time=2.0 --set dem.end.equilibrium=false \
   >"$work/first" 2>&1 & first=$!
 for _ in $(seq 100); do [ -s "$work/shared/.diefill-lock" ] && break; sleep 0.05; done
-expect_error folder-in-use "shared is in use by another run \(pid $first: .*diefill dem .*--out $work/shared" -- \
-  dem "$study" --quiet --out "$work/shared" --set powder.friction=0.5
+# (By hand, not expect_error: the first run's temporaries are in flight meanwhile.)
+if "$diefill" dem "$study" --quiet --out "$work/shared" --set powder.friction=0.5 >"$work/second" 2>&1; then
+  fail "folder-in-use: the second run exited 0"
+fi
+grep -qE "shared is in use by another run \(pid $first: .*diefill dem .*--out $work/shared" "$work/second" ||
+  fail "folder-in-use: no message naming the first run: $(cat "$work/second")"
 wait $first || fail "folder-in-use: the first run failed: $(cat "$work/first")"
 grep -q "t = 2 s" "$work/first" || fail "folder-in-use: the first run did not reach its end: $(cat "$work/first")"
 # A folder the user made, holding their files: refused, and nothing in it touched or added.

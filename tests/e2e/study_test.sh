@@ -184,6 +184,15 @@ PY
 for stage in calibrate dem dem-replicates cfd-interfoam cfd-kinetic; do
   grep -q "== $stage: up to date, skipped" "$work/second.log" || { echo "FAIL: $stage was not skipped on the second run"; cat "$work/second.log"; exit 1; }
 done
+# A time the CFD case does not hold is refused, with the times it holds (it was
+# silently its final state).
+if "$diefill" compare "$source_dir/studies/ci-small.toml" --model interfoam --set dem.replicates=2 --time 99 \
+  >"$work/late.log" 2>&1; then
+  fail "compare --time 99: exited 0"
+fi
+grep -q -- "--time 99: the CFD case .* holds times 0 to [0-9.]* s only" "$work/late.log" ||
+  fail "compare --time 99: no message with the times held: $(tail -c 600 "$work/late.log")"
+
 # A CFD case that stands for another die (marked 3D, against this 2D DEM) is refused
 # by compare, naming the case, and the comparison already there is left as it was.
 mkdir -p "$work/mismatch/out/ci-small/cfd" && cd "$work/mismatch" || exit 1

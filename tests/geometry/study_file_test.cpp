@@ -257,6 +257,11 @@ TEST(StudyFileErrors, OtherChecks) {
   expect_error(replace(kValid, "cell_size = 0.01", "cell_size = 0.01\nmodels = [\"vof\"]"),
                {"cfd.models", "interfoam, kinetic, mixing"});
   expect_error(replace(kValid, "count = 100", "count = 100.5"), {"powder.fill.count", "whole number"});
+  // A whole number written as a float is that number; a count past the cap says the cap.
+  EXPECT_EQ(parse_study(replace(kValid, "count = 100", "count = 1e2"), "unit.toml").powder.fill.count, 100);
+  expect_error(replace(kValid, "count = 100", "count = 150000000"), {"powder.fill.count", "at most 100000000"});
+  // Not a finite number: said so, not "out of range" of a bound it does not break.
+  expect_error(replace(kValid, "density = 7800.0", "density = inf"), {"powder.density = inf", "must be a finite number"});
   // A packing of tiny particles that would ask for billions of them is refused on load.
   expect_error(replace(replace(replace(kValid, "count = 100", "packing = 0.5"), "radius_min = 0.004", "radius_min = 1e-6"),
                        "radius_max = 0.005", "radius_max = 1e-6"),
