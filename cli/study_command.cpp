@@ -36,6 +36,8 @@ struct StudyCommandOptions {
   bool force = false;
   bool quiet = false;
   bool sensitivity = false;
+  int threads = 1;     // DEM solver threads (the result is the same for any count)
+  int processors = 1;  // CFD processes (> 1: decomposed, mpirun)
 };
 
 // Marks a stage done for one version of the study; a later run with the same
@@ -122,6 +124,14 @@ Command add_study_command(CLI::App& app) {
   options->study.add_to(*sub);
   sub->add_flag("--force", options->force, "Run every stage, even those whose output is up to date");
   sub->add_flag("--quiet", options->quiet, "No progress lines");
+  sub->add_option("--threads", options->threads,
+                  "Threads for the DEM runs (calibration, the study's run, its replicates); the result is the same "
+                  "for any count")
+      ->check(whole_count(1024))
+      ->capture_default_str();
+  sub->add_option("--np", options->processors, "Processes for each CFD case: > 1 decomposes it and runs the solver with mpirun")
+      ->check(whole_count(1024))
+      ->capture_default_str();
   sub->add_flag("--sensitivity", options->sensitivity,
                 "Also run each CFD model with half the cell size and with half the time step, and compare each with "
                 "the DEM (out/STUDY/sensitivity/; the report says how far each metric moved)");
@@ -129,14 +139,14 @@ Command add_study_command(CLI::App& app) {
             using Clock = std::chrono::steady_clock;
             const auto start = Clock::now();
             const Study loaded = options->study.load();
-            // Held to the end: a second study of the same name waits for this one to end.
+            // Held to the end: a second study of the same name is refused while this one runs.
             const io::OutputFolder folder(fs::path("out") / loaded.name, io::this_command(), holds_study_output);
             // The continuum models' constants the study leaves unset, measured on its
             // powder (cached in out/STUDY/calibrate/ for as long as the powder is the same).
             fmt::print("== calibrate\n");
             const auto calibrate_start = Clock::now();
             bool calibration_ran = false;
-            const Study study = calibrate::apply_calibration(loaded, calibrate::calibration_for(loaded, {1, options->quiet, {}}, &calibration_ran));
+            const Study study = calibrate::apply_calibration(loaded, calibrate::calibration_for(loaded, {options->threads, options->quiet, {}}, &calibration_ran));
             const double calibrate_seconds = std::chrono::duration<double>(Clock::now() - calibrate_start).count();
             if (!calibration_ran) fmt::print("== calibrate: up to date, skipped\n");
             const fs::path out = fs::path("out") / study.name;
@@ -177,6 +187,7 @@ Command add_study_command(CLI::App& app) {
               dem::RunOptions run;
               run.out_dir = out / "dem";
               run.quiet = options->quiet;
+              run.threads = options->threads;
               const auto s = dem::run_study(study, run);
               if (s.interrupted) throw Interrupted(interrupted_stage("dem"));
               fmt::print("DEM: {} particles, {} cycles, t = {:.4g} s, {}; {:.1f} s\n", s.particles, s.cycles, s.time,
@@ -191,6 +202,7 @@ Command add_study_command(CLI::App& app) {
                   dem::RunOptions run;
                   run.out_dir = replicate.dir;
                   run.quiet = options->quiet;
+                  run.threads = options->threads;
                   const auto s = dem::run_study(compare::with_seed(study, replicate.seed), run);
                   if (s.interrupted) throw Interrupted(interrupted_stage("dem-replicates"));
                   fmt::print("DEM seed {}: {} particles, t = {:.4g} s, {}; {:.1f} s\n", replicate.seed, s.particles,
@@ -211,7 +223,7 @@ Command add_study_command(CLI::App& app) {
               upstream_ran = options->force;  // CFD models do not depend on DEM
               stage("cfd-" + model, [&] {
                 const io::OutputFolder case_folder(out / "cfd" / model, io::this_command(), cfd::is_case_folder);
-                const cfd::CaseInfo info = cfd::write_case(study, model, out / "cfd" / model, {1, dem::generated_solid_area(study)});
+                const cfd::CaseInfo info = cfd::write_case(study, model, out / "cfd" / model, {options->processors, dem::generated_solid_area(study)});
                 cfd::RunOptions run;
                 run.quiet = options->quiet;
                 const cfd::RunSummary s = cfd::run_case(info, run);
@@ -233,7 +245,7 @@ Command add_study_command(CLI::App& app) {
                   const fs::path dir = compare::sensitivity_dir(out, model, variant.name);
                   fmt::print("{} {}: {}\n", model, variant.name, variant.description);
                   const cfd::CaseInfo info = cfd::write_case(variant.study, model, dir / "case",
-                                                             {1, dem::generated_solid_area(study)});
+                                                             {options->processors, dem::generated_solid_area(study)});
                   cfd::RunOptions run;
                   run.quiet = options->quiet;
                   cfd::run_case(info, run);

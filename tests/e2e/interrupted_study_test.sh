@@ -3,7 +3,8 @@
 # to its process group, as a terminal's Ctrl-C sends it) is never taken as done: a
 # plain rerun afterwards gives the same comparison as a run never interrupted. The
 # interrupted runs are `--force` reruns over a finished one, whose stage marks from
-# before must not survive (issue 19). ci-small, interfoam only, shortened runs.
+# before must not survive (issue 19). ci-small, interfoam only, shortened runs; the
+# interrupted runs and the rerun use two DEM threads (--threads), the first one.
 set -u
 diefill=$1
 source_dir=$2
@@ -28,7 +29,7 @@ for signal in KILL INT INT; do
   at=$(moment)
   # Its own process group, to signal as a terminal does; SIGINT restored to its default,
   # which a shell's background job would otherwise ignore.
-  setsid env --default-signal=INT "$diefill" study "$study" "${sets[@]}" --force >"stopped-$signal.log" 2>&1 & pid=$!
+  setsid env --default-signal=INT "$diefill" study "$study" "${sets[@]}" --threads 2 --force >"stopped-$signal.log" 2>&1 & pid=$!
   sleep "$at"
   stage=$(grep "^== " "stopped-$signal.log" | tail -1)
   kill -"$signal" -- -"$pid" 2>/dev/null
@@ -37,7 +38,8 @@ for signal in KILL INT INT; do
   echo "SIG$signal at $at s, in '$stage': exit $status"
   [ "$signal" = INT ] && [ $status -ne 0 ] && [ $status -ne 130 ] && fail "SIGINT: exit $status, not 130"
 done
-"$diefill" study "$study" "${sets[@]}" >rerun.log 2>&1 || { cat rerun.log; echo "FAIL: the rerun failed"; exit 1; }
+# The rerun on two DEM threads: the result is the same for any thread count.
+"$diefill" study "$study" "${sets[@]}" --threads 2 >rerun.log 2>&1 || { cat rerun.log; echo "FAIL: the rerun failed"; exit 1; }
 
 /usr/bin/python3 - "$work/whole/out/ci-small" "$work/stopped/out/ci-small" <<'PY' || exit 1
 import json, sys

@@ -3,14 +3,14 @@
 # size and at half the time step, each with what it changed (half of the study's
 # values) and compared on the study's own grid with the same DEM, and that the
 # report tables the metrics and verdicts of all three. On ci-small with interfoam
-# only (the fine kinetic case would take minutes).
+# only (the fine kinetic case would take minutes), each case on two processes (--np 2).
 set -u
 diefill=$1
 source_dir=$2
 . "$source_dir/tests/lib/cli_test_lib.sh"
 require_openfoam
 cd "$work" || exit 1
-"$diefill" study "$source_dir/studies/ci-small.toml" --set 'cfd.models=["interfoam"]' --sensitivity --quiet \
+"$diefill" study "$source_dir/studies/ci-small.toml" --set 'cfd.models=["interfoam"]' --sensitivity --np 2 --quiet \
   >"$work/run.log" 2>&1 || { cat "$work/run.log"; echo "FAIL: the study failed"; exit 1; }
 /usr/bin/python3 - "$work/out/ci-small" <<'PY' || exit 1
 import json, re, sys, tomllib
@@ -36,6 +36,10 @@ for variant, (key, value) in expected.items():
     # The same grid and the same DEM frame: only the CFD moved.
     if m["grid"] != base["grid"] or m["inputs"]["dem_frame"] != base["inputs"]["dem_frame"]:
         failures.append(f"{variant}: grid {m['grid']} or DEM frame {m['inputs']['dem_frame']} differ from the study's")
+# --np 2: every case, the study's and its variants', was decomposed into two processes.
+for case in [out / "cfd" / "interfoam"] + [out / "sensitivity" / "interfoam" / v / "case" for v in expected]:
+    if not (case / "processor1").is_dir() or "numberOfSubdomains 2;" not in (case / "system" / "decomposeParDict").read_text():
+        failures.append(f"{case}: not run on two processes (--np 2)")
 text = (out / "report" / "index.html").read_text()
 section = text[text.find("Sensitivity to the CFD"):]
 if not section or "half-cell: cell size" not in section or "half-time-step: max Courant number" not in section:
