@@ -1,5 +1,5 @@
 """The report's section "The reference study side by side": each statement of the
-thesis (../shared/reference/thesis.txt, its line numbers) that this study's results
+thesis (docs/reference-study.md; line numbers of its plain text) that this study's results
 can test, beside what DieFill measured, with a verdict (docs/thesis-reproduction.md
 lists them all, with the shipped studies' numbers).
 
