@@ -10,6 +10,7 @@ add_library(diefill_cfd_cases
   runner.cpp
   powder_motion.cpp
   field_file.cpp
+  resources.cpp
 )
 add_library(diefill::cfd_cases ALIAS diefill_cfd_cases)
 target_include_directories(diefill_cfd_cases PUBLIC ${PROJECT_SOURCE_DIR})

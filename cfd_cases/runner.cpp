@@ -13,6 +13,8 @@
 #include <sstream>
 #include <thread>
 
+#include "cfd_cases/resources.hpp"
+
 namespace diefill::cfd {
 
 namespace fs = std::filesystem;
@@ -319,6 +321,8 @@ void copy_folder(const fs::path& from, const fs::path& to) {
 }  // namespace
 
 RunSummary run_case(const CaseInfo& info, const RunOptions& options) {
+  // Before blockMesh: a case too big for the machine is refused, not swapped or killed midway.
+  check_case_memory(info.cells, info.processors, fmt::format("the {} case in {}", info.model, info.dir.string()));
   if (!openfoam_available()) {
     throw CfdRunError(fmt::format("OpenFOAM is not installed ({} is missing): install Debian's openfoam package "
                                   "(scripts/install-deps), or set DIEFILL_OPENFOAM_BASHRC; the case is written in {} "

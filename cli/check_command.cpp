@@ -7,9 +7,11 @@
 
 #include "calibrate/calibration.hpp"
 #include "cfd_cases/case_writer.hpp"
+#include "cfd_cases/resources.hpp"
 #include "cli/commands.hpp"
 #include "dem/generation.hpp"
 #include "io/atomic_write.hpp"
+#include "io/machine.hpp"
 #include "geometry/svg.hpp"
 
 namespace diefill::cli {
@@ -124,8 +126,12 @@ void print_summary(const Study& s, double packing) {
              packing, count, solid / packing, solid / packing / outline.area());
   print_moving_walls(s);
   const cfd::BlockMesh mesh = cfd::plan_block_mesh(outline, s.cfd.cell_size, cfd::case_depth(s));
-  fmt::print("CFD: models {}, cell size {:g} m, {} cells ({}), end time {:g} s\n", fmt::join(s.cfd.models, ", "),
-             s.cfd.cell_size, mesh.cell_count(), cfd::case_geometry(s), s.cfd.end_time);
+  fmt::print("CFD: models {}, cell size {:g} m, {} cells ({}), end time {:g} s; about {} of memory a case, "
+             "{} available\n", fmt::join(s.cfd.models, ", "), s.cfd.cell_size, mesh.cell_count(), cfd::case_geometry(s),
+             s.cfd.end_time, io::gib(cfd::case_memory(mesh.cell_count(), 1)), io::gib(io::available_memory()));
+  if (cfd::case_memory(mesh.cell_count(), 1) > io::available_memory()) {
+    fmt::print("  More than this machine has: diefill cfd writes these cases but will not run them here.\n");
+  }
   // The kinetic start depends on alphaMax: the calibrated one where a calibration of
   // this powder exists (check runs no DEM), else the fallback, said so.
   const auto calibration = calibrate::read_calibration(calibrate::calibration_path(s), calibrate::calibration_fingerprint(s));

@@ -2,6 +2,7 @@
 add_library(diefill_io
   atomic_write.cpp
   output_folder.cpp
+  machine.cpp
   hdf5.cpp
 )
 add_library(diefill::io ALIAS diefill_io)

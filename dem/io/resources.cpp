@@ -1,12 +1,13 @@
 #include "dem/io/resources.hpp"
 
 #include <fmt/format.h>
-#include <sys/statvfs.h>
 
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
 #include <string>
+
+#include "io/machine.hpp"
 
 namespace diefill::dem {
 
@@ -25,26 +26,6 @@ constexpr double kMemoryPerSphere = 1800.0;
 constexpr double kDiskPerParticleFrame = 450.0;
 constexpr double kCheckpointPerParticle = 2 * 150.0;  // the checkpoint and the one before
 
-double available_memory() {
-  std::ifstream meminfo("/proc/meminfo");
-  std::string key;
-  double kib = 0.0;
-  std::string unit;
-  while (meminfo >> key >> kib >> unit) {
-    if (key == "MemAvailable:") return kib * 1024.0;
-  }
-  return INFINITY;  // unknown: do not refuse
-}
-
-double free_disk(std::filesystem::path dir) {
-  while (!dir.empty() && !std::filesystem::exists(dir)) dir = dir.parent_path();
-  struct statvfs s {};
-  if (statvfs(dir.empty() ? "." : dir.c_str(), &s) != 0) return INFINITY;
-  return double(s.f_bavail) * double(s.f_frsize);
-}
-
-std::string gib(double bytes) { return fmt::format("{:.3g} GiB", bytes / (1024.0 * 1024.0 * 1024.0)); }
-
 }  // namespace
 
 ResourceEstimate estimate_resources(const Study& study) {
@@ -61,19 +42,19 @@ ResourceEstimate estimate_resources(const Study& study) {
 
 void check_resources(const Study& study, const std::filesystem::path& out_dir) {
   const ResourceEstimate e = estimate_resources(study);
-  const double memory = available_memory();
+  const double memory = io::available_memory();
   if (e.memory_bytes > memory) {
     throw std::runtime_error(fmt::format(
         "study {} needs about {} of memory for {} particles, but {} is available: use fewer particles "
         "(powder.fill.count or packing) or larger ones (powder.radius_min, radius_max).",
-        study.name, gib(e.memory_bytes), e.particles, gib(memory)));
+        study.name, io::gib(e.memory_bytes), e.particles, io::gib(memory)));
   }
-  const double disk = free_disk(out_dir);
+  const double disk = io::free_disk(out_dir);
   if (e.disk_bytes > disk) {
     throw std::runtime_error(fmt::format(
         "study {} would write about {} ({} frames of {} particles) under {}, but {} is free there: raise "
         "dem.output.frame_interval, set dem.output.vtk = false, or give another --out.",
-        study.name, gib(e.disk_bytes), e.frames, e.particles, out_dir.string(), gib(disk)));
+        study.name, io::gib(e.disk_bytes), e.frames, e.particles, out_dir.string(), io::gib(disk)));
   }
 }
 
