@@ -33,7 +33,7 @@ struct StudyOptions {
 CLI::Validator whole_count(int most);
 CLI::Validator positive_number();
 
-// A run stopped by SIGINT or SIGTERM: main prints it and exits 130, as a shell does.
+// A run stopped by SIGINT or SIGTERM: main prints it and exits 130 (a shell's code for SIGINT).
 struct Interrupted : std::runtime_error {
   using std::runtime_error::runtime_error;
 };

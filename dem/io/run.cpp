@@ -47,39 +47,54 @@ double seconds_since(Clock::time_point start) { return std::chrono::duration<dou
 
 // A DEM output of a version before io::OutputFolder's mark.
 bool holds_dem_output(const std::filesystem::path& dir) {
-  return std::filesystem::exists(dir / "summary.json") || std::filesystem::exists(dir / "checkpoint.h5") ||
-         std::filesystem::is_directory(dir / "frames");
+  return std::filesystem::exists(dir / "summary.json") || std::filesystem::exists(dir / "checkpoint.h5");
 }
 
-// Keys a resumed run may change: they do not alter the trajectory up to the
-// checkpoint (when it ends, what it writes and measures, what the CFD and the
-// comparison do). Anything else (the die, the powder, the seed, the time step,
-// the sampled histories) would make a run no uninterrupted run could give.
+// Keys a resumed run may change: they do not alter the run up to the checkpoint
+// nor what it has written (what the CFD and the comparison do, the replicates,
+// how often it checkpoints). The frames, measurements and histories it writes
+// stay as they began; anything else (the die, the powder, the seed, the time
+// step) would make a run no uninterrupted run could give.
 bool may_change_on_resume(const std::string& key) {
-  for (const char* prefix : {"study.description", "dem.end.", "dem.output.", "dem.measure.", "dem.replicates", "cfd.",
-                             "compare.", "metrics."}) {
+  for (const char* prefix : {"study.description", "dem.output.checkpoint_interval", "dem.output.checkpoint_wall_seconds",
+                             "dem.replicates", "cfd.", "compare.", "metrics."}) {
     if (key.rfind(prefix, 0) == 0) return true;
   }
   return false;
 }
 
-// Throws, naming each key, unless `study` differs from the checkpoint's only in such keys.
+// Whether a change of an end limit lets the run go on as an uninterrupted run of
+// the new study would have: a time or cycle limit past the checkpoint (or none),
+// the equilibrium stop switched off, its thresholds once it is off.
+bool end_change_keeps_the_run(const KeyChange& c, const Study& study, double time, long cycle) {
+  const DemEnd& end = study.dem.end;
+  if (c.key == "dem.end.time") return end.time <= 0.0 || end.time > time;
+  if (c.key == "dem.end.cycles") return end.cycles <= 0 || end.cycles > cycle;
+  if (c.key == "dem.end.equilibrium") return !end.equilibrium;
+  return c.key.rfind("dem.end.", 0) == 0 && !end.equilibrium;
+}
+
+// Throws, naming each key, unless `study` differs from the checkpoint's (at
+// `time`, `cycle`) only in changes that keep the run so far.
 void refuse_another_trajectory(const std::filesystem::path& dir, const std::string& checkpoint_resolved,
-                               const Study& study) {
+                               const Study& study, double time, long cycle) {
   if (checkpoint_resolved.empty()) {  // a checkpoint of a version that kept only the text
     throw std::runtime_error("the checkpoint in " + dir.string() + " belongs to another version of study " + study.name +
                              " (its text or --set overrides differ); run without --resume to start afresh.");
   }
   std::vector<std::string> refused;
   for (const KeyChange& c : study_changes(checkpoint_resolved, to_toml(study))) {
-    if (!may_change_on_resume(c.key)) refused.push_back(fmt::format("{}: {} in the checkpoint, {} now", c.key, c.before, c.after));
+    if (!may_change_on_resume(c.key) && !end_change_keeps_the_run(c, study, time, cycle)) {
+      refused.push_back(fmt::format("{}: {} in the checkpoint, {} now", c.key, c.before, c.after));
+    }
   }
   if (refused.empty()) return;
   throw std::runtime_error(fmt::format(
-      "cannot resume from the checkpoint in {}: {} would change the run so far ({}). Only dem.end, dem.output, "
-      "dem.measure, dem.replicates, cfd, compare, metrics and the description may change on --resume; run without "
-      "--resume to start afresh.", dir.string(), refused.size() == 1 ? "a key" : fmt::format("{} keys", refused.size()),
-      fmt::join(refused, "; ")));
+      "cannot resume from the checkpoint in {} (t = {:.6g} s, cycle {}): {} would change the run or its outputs so far "
+      "({}). On --resume a time or cycle limit may move past the checkpoint and the equilibrium stop may be switched "
+      "off; cfd, compare, metrics, dem.replicates, the checkpoint intervals and the description may change. Run "
+      "without --resume to start afresh.", dir.string(), time, cycle,
+      refused.size() == 1 ? "a key" : fmt::format("{} keys", refused.size()), fmt::join(refused, "; ")));
 }
 
 bool end_limits_changed(const std::string& checkpoint_resolved, const Study& study) {
@@ -169,7 +184,9 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
   book.next_checkpoint_time = study.dem.output.checkpoint_interval;
   if (options.resume) {
     book = read_checkpoint<dim>(dir);
-    if (book.study_text != study.text) refuse_another_trajectory(dir, book.study_resolved, study);
+    if (book.study_text != study.text) {
+      refuse_another_trajectory(dir, book.study_resolved, study, book.state.time, book.state.cycle);
+    }
     const bool ends_moved = book.study_text != study.text && end_limits_changed(book.study_resolved, study);
     book.study_text = study.text;  // the next resume compares with this version
     book.study_resolved = to_toml(study);
@@ -228,6 +245,14 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
   Progress progress(study, options.quiet);
   progress.start_at(sim.time());
   const double frame_interval = study.dem.output.frame_interval;
+  // Frames are due every frame_interval. A finished run's last frame may lie between
+  // those times (at its end); extended, its series goes on at the interval, that
+  // frame one more in it.
+  long off_interval = 0;
+  for (size_t k = 0; k < book.frame_times.size(); ++k) {
+    const double due = (static_cast<double>(k) - static_cast<double>(off_interval)) * frame_interval;
+    if (book.frame_times[k] < due * (1.0 - 1e-12)) ++off_interval;
+  }
   RunSummary summary;
   // The order inside one pass (frame, end, checkpoint, step) is the same in a
   // fresh and a resumed run, so both take the same steps.
@@ -236,7 +261,7 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
       history.sample(sim.time(), sim.cycle(), sim.particles(), sim.contacts());
     }
     if (sim.cycle() % study.dem.output.wall_force_interval == 0) wall_forces.sample(sim);
-    if (sim.time() >= book.next_frame * frame_interval * (1.0 - 1e-12)) write_frame();
+    if (sim.time() >= static_cast<double>(book.next_frame - off_interval) * frame_interval * (1.0 - 1e-12)) write_frame();
     if (sim.end_reason() != EndReason::running) break;
     // A checkpoint every checkpoint_interval of simulated time, and at least every
     // checkpoint_wall_seconds of run time: neither changes the trajectory.

@@ -32,8 +32,9 @@ expect_error resume-nothing "no checkpoint to resume from" -- dem "$study" --qui
 
 # Interrupted (SIGINT), the run names the command that goes on from its checkpoint,
 # every option kept (an output folder with a space in it, overrides): followed, it works.
-"$diefill" dem "$study" --quiet --out "$work/stopped run" --set dem.end.time=3.0 --set dem.end.equilibrium=false \
-  --set dem.output.checkpoint_interval=0.02 >"$work/interrupted" 2>&1 & pid=$!
+# (SIGINT restored: a shell's background job would ignore it.)
+env --default-signal=INT "$diefill" dem "$study" --quiet --out "$work/stopped run" --set dem.end.time=3.0 \
+  --set dem.end.equilibrium=false --set dem.output.checkpoint_interval=0.02 >"$work/interrupted" 2>&1 & pid=$!
 sleep 1
 kill -INT $pid
 wait $pid
@@ -62,9 +63,10 @@ mkdir -p "$work/mine" && echo "my notes" >"$work/mine/notes.txt"
 expect_error foreign-folder "mine is not empty and was not written by diefill" -- dem "$study" --quiet --out "$work/mine"
 [ "$(ls -A "$work/mine")" = "notes.txt" ] || fail "foreign-folder: the folder was changed: $(ls -A "$work/mine")"
 
-# --extend-to: a finished run goes on to a later time, frame for frame and bit for bit
-# the run that went there at once.
-short=(--quiet --set dem.end.time=0.5 --set dem.end.equilibrium=false --set dem.output.vtk=false)
+# --extend-to: a finished run goes on to a later time, bit for bit the run that went
+# there at once, its frames at the same times. It ended at 0.52 s, between frame
+# times (every 0.05 s): that last frame stays, one more in the series.
+short=(--quiet --set dem.end.time=0.52 --set dem.end.equilibrium=false --set dem.output.vtk=false)
 long=(--quiet --set dem.end.time=1.0 --set dem.end.equilibrium=false --set dem.output.vtk=false)
 "$diefill" dem "$study" "${short[@]}" --out "$work/extended" >/dev/null || fail "extend: the short run failed"
 "$diefill" dem "$study" "${short[@]}" --out "$work/extended" --extend-to 1.0 >"$work/extend.log" 2>&1 ||
@@ -72,26 +74,42 @@ long=(--quiet --set dem.end.time=1.0 --set dem.end.equilibrium=false --set dem.o
 grep -q "t = 1 s, ended by time limit reached" "$work/extend.log" || fail "extend: did not reach 1 s: $(cat "$work/extend.log")"
 "$diefill" dem "$study" "${long[@]}" --out "$work/at-once" >/dev/null || fail "extend: the long run failed"
 /usr/bin/python3 - "$work/at-once" "$work/extended" <<'PY' || fail "extend: the extended run differs from the run that went there at once"
-import glob, os, sys, h5py, numpy as np
+import glob, sys, h5py, numpy as np
 a, b = sys.argv[1], sys.argv[2]
-names = sorted(os.path.basename(p) for p in glob.glob(a + "/frames/*.h5"))
-if names != sorted(os.path.basename(p) for p in glob.glob(b + "/frames/*.h5")):
-    sys.exit("the frames differ in number or name")
-for name in names:
-    fa, fb = h5py.File(f"{a}/frames/{name}", "r"), h5py.File(f"{b}/frames/{name}", "r")
+def by_cycle(folder):
+    frames = {}
+    for path in sorted(glob.glob(folder + "/frames/*.h5")):
+        f = h5py.File(path, "r")
+        frames[int(f.attrs["cycle"])] = f
+    return frames
+at_once, extended = by_cycle(a), by_cycle(b)
+extra = sorted(set(extended) - set(at_once))
+if set(at_once) - set(extended) or len(extra) != 1:
+    sys.exit(f"frames: {len(at_once)} at once, {len(extended)} extended, {len(extra)} extra (1 expected)")
+if abs(float(extended[extra[0]].attrs["time"]) - 0.52) > 1e-4:
+    sys.exit(f"the extra frame is at t = {float(extended[extra[0]].attrs['time'])}, not the first run's end")
+for cycle, fa in at_once.items():
     for key in ("particles/position", "particles/velocity", "contacts/normal_force"):
-        if not np.array_equal(fa[key][:], fb[key][:]):
-            sys.exit(f"{name} {key} differs")
+        if not np.array_equal(fa[key][:], extended[cycle][key][:]):
+            sys.exit(f"the frame at cycle {cycle}: {key} differs")
 PY
-# A resume that would change the run so far is refused, naming the key and both values;
-# one that changes nothing of it (a comment in the study file) goes on, and, its end
-# limits as before, a finished run stays finished.
+# A resume that would change the run so far is refused, naming the key and both values:
+# another powder, an end limit already passed, another frame interval.
 expect_error resume-changed-powder "powder.friction: 0.1 in the checkpoint, 0.5 now" -- \
   dem "$study" "${long[@]}" --out "$work/extended" --resume --set powder.friction=0.5
+expect_error resume-end-passed "dem.end.time: 1 in the checkpoint, 0.7 now" -- \
+  dem "$study" "${long[@]}" --out "$work/extended" --resume --set dem.end.time=0.7
+expect_error resume-frame-interval "dem.output.frame_interval: 0.05 in the checkpoint, 0.01 now" -- \
+  dem "$study" "${long[@]}" --out "$work/extended" --resume --set dem.output.frame_interval=0.01
+# One that changes nothing of it (a comment in the study file) goes on; its end limits as
+# before, a run that ended at equilibrium stays as it ended (no cycle added).
 { cat "$study"; echo "# a note added after the run"; } >"$work/commented.toml"
-"$diefill" dem "$work/commented.toml" "${long[@]}" --out "$work/extended" --resume >"$work/commented.log" 2>&1 ||
+cycles() { /usr/bin/python3 -c "import json, sys; print(json.load(open(sys.argv[1]))['cycles'])" "$1/summary.json"; }
+before=$(cycles "$work/ok")
+"$diefill" dem "$work/commented.toml" --quiet --out "$work/ok" --resume >"$work/commented.log" 2>&1 ||
   fail "resume-comment: refused: $(cat "$work/commented.log")"
-grep -q "t = 1 s" "$work/commented.log" || fail "resume-comment: the finished run moved: $(cat "$work/commented.log")"
+grep -q "ended by equilibrium reached" "$work/commented.log" && [ "$(cycles "$work/ok")" = "$before" ] ||
+  fail "resume-comment: the finished run moved ($before cycles before): $(cat "$work/commented.log")"
 
 # A damaged checkpoint (a NaN velocity) is refused, naming the folder and the
 # particle, and left as it was.

@@ -17,14 +17,16 @@ sets=(--set 'cfd.models=["interfoam"]' --set cfd.end_time=0.3 --set dem.end.time
 mkdir -p "$work/whole" && cd "$work/whole" || exit 1
 start=$(date +%s.%N)
 "$diefill" study "$study" "${sets[@]}" >run.log 2>&1 || { cat run.log; echo "FAIL: the uninterrupted study failed"; exit 1; }
-seconds=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
-echo "uninterrupted study: $seconds s"
+# The stages after the calibration (which the reruns find cached): their time, from study.json.
+seconds=$(/usr/bin/python3 -c "import json; r = json.load(open('out/ci-small/study.json'))
+print(r['total_seconds'] - sum(s.get('seconds', 0) for s in r['stages'] if s['name'] == 'calibrate'))")
+echo "uninterrupted study: $(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { print b - a }') s, $seconds s after its calibration"
 
 cp -r "$work/whole" "$work/stopped" && cd "$work/stopped" || exit 1
 RANDOM=19
-# A moment from 0.5 s to 60 % of the uninterrupted run's time: the reruns, with the
-# calibration cached, take about two thirds of it.
-moment() { awk -v s="$seconds" -v r=$((RANDOM % 1000)) 'BEGIN { print 0.5 + (0.6 * s - 0.5) * r / 1000 }'; }
+# A moment from 0.3 s to 80 % of the stages' time (study.json's total stops before the report).
+moment() { awk -v s="$seconds" -v r=$((RANDOM % 1000)) 'BEGIN { print 0.3 + (0.8 * s - 0.3) * r / 1000 }'; }
+landed=0
 for signal in KILL INT INT; do
   at=$(moment)
   # Its own process group, to signal as a terminal does; SIGINT restored to its default,
@@ -37,7 +39,9 @@ for signal in KILL INT INT; do
   status=$?
   echo "SIG$signal at $at s, in '$stage': exit $status"
   [ "$signal" = INT ] && [ $status -ne 0 ] && [ $status -ne 130 ] && fail "SIGINT: exit $status, not 130"
+  [ $status -ne 0 ] && landed=$((landed + 1))
 done
+[ $landed -gt 0 ] || fail "no signal landed before the study ended: nothing was interrupted"
 # The rerun on two DEM threads: the result is the same for any thread count.
 "$diefill" study "$study" "${sets[@]}" --threads 2 >rerun.log 2>&1 || { cat rerun.log; echo "FAIL: the rerun failed"; exit 1; }
 
