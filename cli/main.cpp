@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <exception>
+#include <optional>
 
 #include "cli/commands.hpp"
 
@@ -27,19 +28,27 @@ std::string StudyOptions::command_words() const {
   return words;
 }
 
+namespace {
+
+// `text` read whole by `parse` (std::stol, std::stod), or nothing when it is not such a number.
+template <typename T, typename Parse>
+std::optional<T> read_whole(const std::string& text, Parse parse) {
+  try {
+    std::size_t used = 0;
+    const T value = parse(text, &used);
+    if (used == text.size()) return value;
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
 CLI::Validator whole_count(int most) {
   return CLI::Validator(
       [most](std::string& text) -> std::string {
-        std::size_t used = 0;
-        long value = 0;
-        try {
-          value = std::stol(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != text.size() || value < 1 || value > most) {
-          return fmt::format("must be a whole number from 1 to {}, not {}", most, text);
-        }
+        const auto value = read_whole<long>(text, [](const std::string& t, std::size_t* used) { return std::stol(t, used); });
+        if (!value || *value < 1 || *value > most) return fmt::format("must be a whole number from 1 to {}, not {}", most, text);
         return "";
       },
       fmt::format("1-{}", most));
@@ -48,16 +57,8 @@ CLI::Validator whole_count(int most) {
 CLI::Validator positive_number() {
   return CLI::Validator(
       [](std::string& text) -> std::string {
-        std::size_t used = 0;
-        double value = 0.0;
-        try {
-          value = std::stod(text, &used);
-        } catch (const std::exception&) {
-          used = 0;
-        }
-        if (used != text.size() || !std::isfinite(value) || !(value > 0.0)) {
-          return fmt::format("must be a number > 0, not {}", text);
-        }
+        const auto value = read_whole<double>(text, [](const std::string& t, std::size_t* used) { return std::stod(t, used); });
+        if (!value || !std::isfinite(*value) || !(*value > 0.0)) return fmt::format("must be a number > 0, not {}", text);
         return "";
       },
       "> 0");
