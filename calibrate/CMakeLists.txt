@@ -3,5 +3,5 @@ add_library(diefill_calibrate calibration.cpp)
 add_library(diefill::calibrate ALIAS diefill_calibrate)
 target_include_directories(diefill_calibrate PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(diefill_calibrate
-  PUBLIC diefill::geometry
-  PRIVATE diefill::dem diefill::io nlohmann_json::nlohmann_json fmt::fmt diefill_warnings)
+  PUBLIC diefill::geometry diefill::io
+  PRIVATE diefill::dem nlohmann_json::nlohmann_json fmt::fmt diefill_warnings)

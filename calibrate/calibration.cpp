@@ -16,6 +16,7 @@
 #include "dem/simulation.hpp"
 #include "geometry/study_file.hpp"
 #include "io/atomic_write.hpp"
+#include "io/output_folder.hpp"
 
 namespace diefill::calibrate {
 
@@ -366,7 +367,15 @@ Study apply_calibration(Study s, const Calibration& c) {
   return s;
 }
 
-fs::path calibration_path(const Study& s) { return fs::path("out") / s.name / "calibrate" / "calibration.json"; }
+fs::path calibration_path(const Study& s, const fs::path& study_dir) {
+  return (study_dir.empty() ? default_output_dir(s) : study_dir) / "calibrate" / "calibration.json";
+}
+
+io::OutputFolder hold_calibration_folder(const fs::path& file) {
+  return io::OutputFolder(file.parent_path(), io::this_command(), [](const fs::path& dir) {
+    return fs::exists(dir / "calibration.json") || fs::exists(dir / "packing.csv");
+  });
+}
 
 void write_calibration(const fs::path& file, const Calibration& c) {
   const auto box = [](const Box& b) { return nlohmann::json{{"min", {b.min.x(), b.min.y()}}, {"max", {b.max.x(), b.max.y()}}}; };
@@ -430,11 +439,12 @@ std::optional<Calibration> read_calibration(const fs::path& file, const std::str
 }
 
 Calibration calibration_for(const Study& s, const CalibrationOptions& o, bool* ran) {
-  const fs::path file = calibration_path(s);
+  const fs::path file = calibration_path(s, o.study_dir);
   if (auto cached = read_calibration(file, calibration_fingerprint(s))) {
     if (ran) *ran = false;
     return *cached;
   }
+  const io::OutputFolder folder = hold_calibration_folder(file);
   CalibrationOptions with_particles = o;
   if (with_particles.particles_dir.empty()) with_particles.particles_dir = file.parent_path();
   Calibration c = run_calibration(s, with_particles);

@@ -21,6 +21,7 @@
 #include <string>
 
 #include "geometry/study.hpp"
+#include "io/output_folder.hpp"
 
 namespace diefill::calibrate {
 
@@ -56,6 +57,8 @@ struct CalibrationOptions {
   // Where the settled particles of each run go (packing.csv, repose.csv: x, y[, z], r),
   // for plots; empty: not written.
   std::filesystem::path particles_dir;
+  // The study's output folder, whose calibrate/ caches the calibration; empty: out/STUDY.
+  std::filesystem::path study_dir;
 };
 
 // What the measurements depend on: the powder, its contact law and damping, the
@@ -86,8 +89,11 @@ double heap_yield_stress(const Calibration& c, double solid_density);
 // its source; those the study file sets stay as they are.
 Study apply_calibration(Study study, const Calibration& calibration);
 
-// out/STUDY/calibrate/calibration.json
-std::filesystem::path calibration_path(const Study& study);
+// STUDY_DIR/calibrate/calibration.json; STUDY_DIR empty: out/STUDY.
+std::filesystem::path calibration_path(const Study& study, const std::filesystem::path& study_dir = {});
+// The calibration's folder (the file's), held by this run while it measures and
+// writes: two calibrations of one study would write one file.
+io::OutputFolder hold_calibration_folder(const std::filesystem::path& file);
 void write_calibration(const std::filesystem::path& file, const Calibration& calibration);
 // The calibration in `file`, if there is one measured for this study's
 // fingerprint; nullopt when missing or of other inputs. Throws on a damaged file.

@@ -37,7 +37,7 @@ Study calibrated(const Study& study, bool quiet, const std::vector<std::string>&
   }
   if (!unset) return study;
   bool ran = false;
-  const calibrate::Calibration c = calibrate::calibration_for(study, {1, quiet, {}}, &ran);
+  const calibrate::Calibration c = calibrate::calibration_for(study, {1, quiet, {}, {}}, &ran);
   if (!ran && !quiet) fmt::print("calibrate: {} (measured before)\n", calibrate::calibration_path(study).string());
   return calibrate::apply_calibration(study, c);
 }
@@ -61,7 +61,8 @@ Command add_calibrate_command(CLI::App& app) {
               c = *cached;
               fmt::print("calibrate: {} holds a calibration of this powder (--force measures again)\n", file.string());
             } else {
-              c = calibrate::run_calibration(study, {options->threads, options->quiet, file.parent_path()});
+              const io::OutputFolder folder = calibrate::hold_calibration_folder(file);
+              c = calibrate::run_calibration(study, {options->threads, options->quiet, file.parent_path(), {}});
               calibrate::write_calibration(file, c);
               fmt::print("calibrate: written {}\n", file.string());
             }

@@ -10,6 +10,8 @@
 #include "compare/replicates.hpp"
 #include "compare/series.hpp"
 #include "compare/writers.hpp"
+#include "geometry/study_file.hpp"
+#include "io/output_folder.hpp"
 
 namespace diefill::compare {
 
@@ -45,7 +47,7 @@ std::optional<cfd::CaseInfo> case_info_if_written(const std::filesystem::path& c
 }  // namespace
 
 CompareSummary run_compare(const Study& study, CompareOptions o) {
-  const std::filesystem::path out = std::filesystem::path("out") / study.name;
+  const std::filesystem::path out = o.study_dir.empty() ? default_output_dir(study) : o.study_dir;
   if (o.dem_dir.empty()) o.dem_dir = out / "dem";
   if (o.cfd_case.empty()) o.cfd_case = out / "cfd" / o.model;
   if (o.out_dir.empty()) o.out_dir = out / "compare" / o.model;
@@ -95,6 +97,11 @@ CompareSummary run_compare(const Study& study, CompareOptions o) {
   Provenance provenance{study.name, study.text, o.model,   dem.path,  cfd.case_dir,
                         dem.time,   cfd.time,   dem_state, cfd_state, start_mass(read_dem_frame(o.dem_dir, 0.0)),
                         info ? info->start_mass : 0.0};
+  // Held while the comparison is written: two compares into one folder would mix. Taken
+  // only now, so a comparison refused above leaves no folder behind.
+  const io::OutputFolder folder(o.out_dir, io::this_command(), [](const std::filesystem::path& dir) {
+    return std::filesystem::exists(dir / "compare.h5") || std::filesystem::exists(dir / "metrics.json");
+  });
   write_compare_outputs(o.out_dir, fields, summary.metrics, provenance);
   write_series(o.out_dir / "series.h5", study, o.dem_dir, o.cfd_case, phases, fields.grid, fields.inside);
   return summary;

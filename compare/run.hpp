@@ -14,9 +14,10 @@ namespace diefill::compare {
 struct CompareOptions {
   std::string model;                  // a CFD model of the study
   double time = -1.0;                 // < 0: each method's final state
-  std::filesystem::path dem_dir;      // default out/STUDY/dem
-  std::filesystem::path cfd_case;     // default out/STUDY/cfd/MODEL
-  std::filesystem::path out_dir;      // default out/STUDY/compare/MODEL
+  std::filesystem::path study_dir;    // the study's outputs; default out/STUDY
+  std::filesystem::path dem_dir;      // default STUDY_DIR/dem
+  std::filesystem::path cfd_case;     // default STUDY_DIR/cfd/MODEL
+  std::filesystem::path out_dir;      // default STUDY_DIR/compare/MODEL
 };
 
 struct CompareSummary {

@@ -1242,4 +1242,6 @@ std::string to_toml(const Study& s) {
   return shortest_floats(out.str());
 }
 
+std::filesystem::path default_output_dir(const Study& study) { return std::filesystem::path("out") / study.name; }
+
 }  // namespace diefill

@@ -35,6 +35,10 @@ Study parse_study(const std::string& text, const std::filesystem::path& file,
 // same Study.
 std::string to_toml(const Study& study);
 
+// out/NAME, under the working folder: where a study's outputs go unless a
+// command is given another folder (diefill study --out).
+std::filesystem::path default_output_dir(const Study& study);
+
 // One key whose value differs between two resolved studies (to_toml's text).
 struct KeyChange {
   std::string key;            // "powder.friction"

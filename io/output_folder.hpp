@@ -3,7 +3,7 @@
 // - a lock: flock on FOLDER/.diefill-lock, which names the holder's pid and
 //   command. The kernel releases it when the process ends, even by SIGKILL.
 // - a mark: FOLDER/.diefill-output, which says DieFill wrote the folder.
-// So two runs never write into one folder, and a run writes only into a folder
+// So two runs never write into one folder (nor one into a folder inside another's), and a run writes only into a folder
 // it created or wrote before, never into a user's folder that merely exists.
 
 #include <filesystem>
@@ -27,7 +27,7 @@ class OutputFolder {
   // Throws std::runtime_error naming the folder and the fix when:
   // - it is not a folder, or cannot be created or written;
   // - it holds something else;
-  // - another run holds it (with that run's pid and command).
+  // - another run holds it, or a folder above it (with that run's pid and command).
   OutputFolder(const std::filesystem::path& dir, const std::string& command,
                const std::function<bool(const std::filesystem::path&)>& written_before = {});
   ~OutputFolder();
@@ -38,6 +38,7 @@ class OutputFolder {
 
  private:
   std::filesystem::path dir_;
+  std::filesystem::path held_path_;  // absolute, for the folders inside it this process claims
   int lock_fd_ = -1;
 };
 

@@ -77,6 +77,41 @@ TEST(OutputFolder, AKilledHolderLeavesTheFolderFree) {
   EXPECT_NO_THROW(OutputFolder(dir, "after the kill"));
 }
 
+TEST(OutputFolder, AFolderInsideAnotherRunsFolderIsRefused) {
+  // A study holds out/STUDY; a lone `diefill dem --out out/STUDY/dem` started beside it must not write there.
+  const fs::path study = fresh("study");
+  int ready[2], release[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  ASSERT_EQ(::pipe(release), 0);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    try {
+      const OutputFolder held(study, "diefill study s.toml");
+      char c = 1;
+      if (::write(ready[1], &c, 1) != 1 || ::read(release[0], &c, 1) < 0) ::_exit(1);
+    } catch (...) {
+    }
+    ::_exit(0);
+  }
+  char c = 0;
+  ASSERT_EQ(::read(ready[0], &c, 1), 1);
+  const std::string message = message_of([&] { OutputFolder inside(study / "dem", "diefill dem s.toml"); });
+  EXPECT_NE(message.find("lies inside " + fs::weakly_canonical(study).string() + ", which is in use by another run (pid " +
+                         std::to_string(child) + ": diefill study s.toml)"), std::string::npos) << message;
+  EXPECT_FALSE(fs::exists(study / "dem"));
+  ASSERT_EQ(::write(release[1], &c, 1), 1);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  EXPECT_NO_THROW(OutputFolder(study / "dem", "after the study"));  // free once the study has ended
+}
+
+TEST(OutputFolder, AFolderInsideOneThisProcessHoldsIsClaimed) {
+  // The study's own stages write inside the folder it holds.
+  const fs::path study = fresh("own");
+  const OutputFolder held(study, "diefill study s.toml");
+  EXPECT_NO_THROW(OutputFolder(study / "cfd" / "interfoam", "the study's cfd stage"));
+}
+
 TEST(OutputFolder, AFolderOfSomeoneElsesIsRefusedAndLeftUntouched) {
   const fs::path dir = fresh("foreign");
   fs::create_directories(dir);
