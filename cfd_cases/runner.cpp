@@ -1,7 +1,9 @@
 #include "cfd_cases/runner.hpp"
 
 #include <fmt/format.h>
+#include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -14,6 +16,7 @@
 #include <thread>
 
 #include "cfd_cases/resources.hpp"
+#include "io/duration_text.hpp"
 
 namespace diefill::cfd {
 
@@ -109,6 +112,15 @@ std::string status_text(int status) {
   return "stopped";
 }
 
+// A tool stopped by SIGINT or SIGTERM (Ctrl-C reaches the whole process group) was
+// interrupted, not failed: throws CfdInterrupted.
+void refuse_interrupted(const fs::path& case_dir, const std::string& tool, int status) {
+  const bool by_signal = WIFSIGNALED(status) && (WTERMSIG(status) == SIGINT || WTERMSIG(status) == SIGTERM);
+  if (by_signal || (WIFEXITED(status) && WEXITSTATUS(status) == 130)) {
+    throw CfdInterrupted(fmt::format("{} in {} was interrupted ({}).", tool, case_dir.string(), status_text(status)));
+  }
+}
+
 [[noreturn]] void fail(const fs::path& case_dir, const std::string& tool, const std::string& log_name,
                        const std::string& how, const std::string& cause_hint) {
   const fs::path log = case_dir / ("log." + log_name);
@@ -135,14 +147,21 @@ pid_t spawn(const fs::path& case_dir, const std::vector<std::string>& command, c
 
   // Absolute paths: the child changes into the case before it opens the log.
   const fs::path dir = fs::absolute(case_dir), log_file = fs::absolute(log);
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid < 0) throw CfdRunError(fmt::format("cannot start {}: fork failed: {}.", command.front(), std::strerror(errno)));
   if (pid == 0) {
+    // The solver ends with diefill, even when diefill is killed (SIGKILL): else it
+    // would go on writing into a case that the next run claims. Kept across
+    // exec; mpirun passes the SIGTERM on to its ranks.
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(125);  // diefill ended before the line above
+    // Only async-signal-safe calls from here to exec: the study runs cases from several threads.
     if (chdir(dir.c_str()) != 0) _exit(126);
-    FILE* out = std::fopen(log_file.c_str(), "w");
-    if (!out) _exit(126);
-    dup2(fileno(out), STDOUT_FILENO);
-    dup2(fileno(out), STDERR_FILENO);
+    const int out = open(log_file.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (out < 0) _exit(126);
+    dup2(out, STDOUT_FILENO);
+    dup2(out, STDERR_FILENO);
     execv("/bin/bash", argv.data());
     _exit(127);
   }
@@ -161,11 +180,12 @@ void stop(pid_t pid) {
   waitpid(pid, &status, 0);
 }
 
-std::string duration_text(double s) {
-  if (!std::isfinite(s)) return "?";
-  if (s < 60) return fmt::format("{:.0f} s", s);
-  if (s < 3600) return fmt::format("{:.0f} min {:02.0f} s", std::floor(s / 60), std::fmod(s, 60));
-  return fmt::format("{:.0f} h {:02.0f} min", std::floor(s / 3600), std::fmod(s / 60, 60));
+// The solver's time left at its pace so far, bounded by the end time: "at most"
+// where the case stops at rest (runTimeControl), no number before its first steps.
+std::string solver_time_left(const CaseInfo& info, const SolverProgress& p, double elapsed) {
+  if (p.steps < 10 || elapsed < 1.0 || !(p.time > 0.0)) return "measuring pace";
+  const std::string left = io::duration_text(std::max(0.0, info.end_time - p.time) * elapsed / p.time);
+  return info.stop_at_rest ? "at most " + left + " (sooner at rest)" : left;
 }
 
 // The sign of a failing run in the solver's progress, or "".
@@ -240,7 +260,10 @@ double run_tool(const fs::path& case_dir, const std::vector<std::string>& comman
   const pid_t pid = spawn(case_dir, command, case_dir / ("log." + log_name));
   int status = 0;
   waitpid(pid, &status, 0);
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) fail(case_dir, command.front(), log_name, status_text(status), "");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    refuse_interrupted(case_dir, command.front(), status);
+    fail(case_dir, command.front(), log_name, status_text(status), "");
+  }
   return seconds_since(start);
 }
 
@@ -290,10 +313,9 @@ double run_solver(const CaseInfo& info, const std::vector<std::string>& command,
     if (!options.quiet && (exited || elapsed - last_report >= (terminal ? 0.5 : 10.0))) {
       last_report = elapsed;
       const double rate = p.time / std::max(elapsed, 1e-9);
-      const double eta = rate > 0.0 ? (info.end_time - p.time) / rate : INFINITY;
-      report(fmt::format("{} {}: t = {:.4g} of {:.4g} s ({:.0f}%), {} steps, {:.3g} s simulated per s, ETA {}",
+      report(fmt::format("{} {}: t = {:.4g} of {:.4g} s ({:.0f}%), {} steps, {:.3g} s simulated per s, left {}",
                          info.model, info.solver, p.time, info.end_time, 100.0 * p.time / info.end_time, p.steps,
-                         rate, exited ? "0 s" : duration_text(eta)));
+                         rate, exited ? "none: the solver has ended" : solver_time_left(info, p, elapsed)));
     }
     if (exited) break;
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -301,6 +323,7 @@ double run_solver(const CaseInfo& info, const std::vector<std::string>& command,
   if (!options.quiet && terminal && !options.on_progress) fmt::print(stderr, "\n");
   progress = parser.progress();
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
+    refuse_interrupted(info.dir, info.solver, status);
     // A blow-up the watch missed (the solver died between two looks) still names its cause.
     std::string hint = blow_up_cause(progress, options, info.end_time);
     if (hint.empty() && progress.steps > 0) {

@@ -21,6 +21,10 @@ namespace diefill::cfd {
 struct CfdRunError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+// A tool ended by SIGINT or SIGTERM: the user stopped the run.
+struct CfdInterrupted : CfdRunError {
+  using CfdRunError::CfdRunError;
+};
 
 // $DIEFILL_OPENFOAM_BASHRC, else Debian's /usr/share/openfoam/etc/bashrc.
 std::filesystem::path openfoam_bashrc();

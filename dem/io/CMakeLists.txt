@@ -4,6 +4,7 @@ add_library(diefill_dem_io
   checkpoint.cpp
   run.cpp
   history.cpp
+  progress.cpp
   resources.cpp
   wall_output.cpp
 )

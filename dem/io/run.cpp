@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
-#include <unistd.h>
 
 #include <atomic>
 #include <chrono>
@@ -14,6 +13,7 @@
 #include "dem/io/checkpoint.hpp"
 #include "dem/io/frame.hpp"
 #include "dem/io/history.hpp"
+#include "dem/io/progress.hpp"
 #include "dem/io/resources.hpp"
 #include "dem/io/wall_output.hpp"
 #include "dem/simulation.hpp"
@@ -56,7 +56,8 @@ bool holds_dem_output(const std::filesystem::path& dir) {
 // stay as they began; anything else (the die, the powder, the seed, the time
 // step) would make a run no uninterrupted run could give.
 bool may_change_on_resume(const std::string& key) {
-  for (const char* prefix : {"study.description", "dem.output.checkpoint_interval", "dem.output.checkpoint_wall_seconds",
+  // study.name: a label (the file's name when the study sets none), so a renamed study file still resumes.
+  for (const char* prefix : {"study.name", "study.description", "dem.output.checkpoint_interval", "dem.output.checkpoint_wall_seconds",
                              "dem.replicates", "cfd.", "compare.", "metrics."}) {
     if (key.rfind(prefix, 0) == 0) return true;
   }
@@ -92,7 +93,7 @@ void refuse_another_trajectory(const std::filesystem::path& dir, const std::stri
   throw std::runtime_error(fmt::format(
       "cannot resume from the checkpoint in {} (t = {:.6g} s, cycle {}): {} would change the run or its outputs so far "
       "({}). On --resume a time or cycle limit may move past the checkpoint and the equilibrium stop may be switched "
-      "off; cfd, compare, metrics, dem.replicates, the checkpoint intervals and the description may change. Run "
+      "off; cfd, compare, metrics, dem.replicates, the checkpoint intervals, the name and the description may change. Run "
       "without --resume to start afresh.", dir.string(), time, cycle,
       refused.size() == 1 ? "a key" : fmt::format("{} keys", refused.size()), fmt::join(refused, "; ")));
 }
@@ -124,54 +125,6 @@ void prepare_output(const std::filesystem::path& dir, bool resume) {
     }
   }
 }
-
-class Progress {
- public:
-  Progress(const Study& study, bool quiet) : study_(study), quiet_(quiet), terminal_(::isatty(STDERR_FILENO)) {}
-
-  template <int dim>
-  void update(const Simulation<dim>& sim, double wall_seconds, long steps_done, bool force = false) {
-    if (quiet_) return;
-    const double since_last = wall_seconds - last_print_;
-    if (!force && since_last < (terminal_ ? 0.5 : 10.0)) return;
-    last_print_ = wall_seconds;
-    const double rate = wall_seconds > 0 ? steps_done * double(sim.particles().size()) / wall_seconds : 0.0;
-    std::string eta = "-";
-    if (study_.dem.end.time > 0 && sim.time() > start_time_ && wall_seconds > 0) {
-      const double sim_rate = (sim.time() - start_time_) / wall_seconds;
-      eta = fmt::format("{:.0f} s", (study_.dem.end.time - sim.time()) / sim_rate);
-    }
-    // The equilibrium measures of the last check (dem.end): mean and largest
-    // unbalanced force ratio, and the share of the weight the walls do not
-    // carry with how long it has stayed below its bound ("-" while a wall
-    // moves or without gravity: not tested).
-    const Balance& balance = sim.balance();
-    const std::string weight = balance.weight_tested
-                                   ? fmt::format("{:.1e} held {:.3f} s", balance.weight_ratio, balance.weight_held)
-                                   : "-";
-    const std::string line = fmt::format(
-        "cycle {:>9}  t {:.4f}/{:g} s  dt {:.2e} s  KE {:.3e} J  force ratio {:.1e} max {:.1e}  weight {}  "
-        "{:.2e} particle-steps/s  ETA {}",
-        sim.cycle(), sim.time(), study_.dem.end.time, sim.dt(), sim.kinetic_energy(), balance.force_ratio,
-        balance.max_force_ratio, weight, rate, eta);
-    if (terminal_) {
-      fmt::print(stderr, "\r{:<200}", line);
-      std::fflush(stderr);
-    } else {
-      fmt::print(stderr, "{}\n", line);
-    }
-  }
-  void start_at(double time) { start_time_ = time; }
-  void finish() {
-    if (!quiet_ && terminal_) fmt::print(stderr, "\n");
-  }
-
- private:
-  const Study& study_;
-  bool quiet_, terminal_;
-  double last_print_ = -1e9;
-  double start_time_ = 0.0;
-};
 
 // The run for disks (dim 2) or spheres (dim 3).
 template <int dim>
@@ -243,7 +196,7 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
   } restore_signals{previous_int, previous_term};
 
   Progress progress(study, options.quiet);
-  progress.start_at(sim.time());
+  progress.start_at(sim.time(), sim.cycle());
   const double frame_interval = study.dem.output.frame_interval;
   // Frames are due every frame_interval. A finished run's last frame may lie between
   // those times (at its end); extended, its series goes on at the interval, that
@@ -277,9 +230,9 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
       break;
     }
     sim.step();
-    progress.update(sim, seconds_since(start), sim.cycle() - first_cycle);
+    progress.update(sim, seconds_since(start));
   }
-  progress.update(sim, seconds_since(start), sim.cycle() - first_cycle, true);
+  progress.update(sim, seconds_since(start), true);
   progress.finish();
 
   if (!summary.interrupted) {

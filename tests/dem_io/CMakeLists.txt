@@ -12,3 +12,8 @@ set_tests_properties(dem.kill_and_resume PROPERTIES LABELS "e2e" TIMEOUT 300)
 add_test(NAME dem.snapshot_png
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/snapshot_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
 set_tests_properties(dem.snapshot_png PROPERTIES LABELS "e2e" TIMEOUT 120)
+
+# The progress line's time left.
+add_executable(dem_io_unit_tests progress_test.cpp)
+target_link_libraries(dem_io_unit_tests PRIVATE diefill::dem_io GTest::gtest_main diefill_warnings)
+gtest_discover_tests(dem_io_unit_tests)
