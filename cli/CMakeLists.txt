@@ -7,6 +7,7 @@ add_executable(diefill
   cfd_command.cpp
   compare_command.cpp
   study_command.cpp
+  study_stages.cpp
   sweep_command.cpp
 )
 target_link_libraries(diefill PRIVATE diefill::geometry diefill::io diefill::dem_io diefill::cfd_cases diefill::compare diefill::calibrate CLI11::CLI11 fmt::fmt diefill_warnings)

@@ -10,18 +10,23 @@
 #include <csignal>
 #include <cstdlib>
 #include <fstream>
+#include <future>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <thread>
 
 #include "calibrate/calibration.hpp"
 #include "cfd_cases/runner.hpp"
 #include "cli/commands.hpp"
+#include "cli/study_stages.hpp"
 #include "dem/generation.hpp"
 #include "compare/replicates.hpp"
 #include "compare/run.hpp"
 #include "compare/sensitivity.hpp"
 #include "dem/io/run.hpp"
+#include "geometry/study_file.hpp"
 #include "io/atomic_write.hpp"
 #include "io/output_folder.hpp"
 
@@ -38,30 +43,15 @@ struct StudyCommandOptions {
   bool sensitivity = false;
   int threads = 1;     // DEM solver threads (the result is the same for any count)
   int processors = 1;  // CFD processes (> 1: decomposed, mpirun)
+  int jobs = 0;        // stages at once; 0: the cores over the larger of threads and processors
+  std::string out;     // the study's folder; empty: out/NAME
 };
 
-// Marks a stage done for one version of the study; a later run with the same
-// study and nothing upstream rerun skips it. A stage's mark is removed before
-// it runs and written only once it has finished, so a stage interrupted at any
-// point (SIGINT, SIGKILL, a failure) is never taken as done.
-class Stages {
- public:
-  Stages(fs::path dir, std::string fingerprint) : dir_(std::move(dir)), fingerprint_(std::move(fingerprint)) {
-    fs::create_directories(dir_);
-  }
-  bool up_to_date(const std::string& name) const {
-    std::ifstream in(dir_ / (name + ".done"));
-    std::stringstream s;
-    s << in.rdbuf();
-    return in && s.str() == fingerprint_;
-  }
-  void started(const std::string& name) const { fs::remove(dir_ / (name + ".done")); }
-  void done(const std::string& name) const { io::write_file_atomically(dir_ / (name + ".done"), fingerprint_); }
-
- private:
-  fs::path dir_;
-  std::string fingerprint_;
-};
+// As many stages at once as the cores hold, each taking --threads or --np of them.
+int default_jobs(int threads, int processors) {
+  const int cores = std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  return std::max(1, cores / std::max(threads, processors));
+}
 
 // A study's outputs, or those of diefill dem, cfd or calibrate run on it alone (before io::OutputFolder's mark).
 bool holds_study_output(const fs::path& dir) {
@@ -134,22 +124,28 @@ Command add_study_command(CLI::App& app) {
       ->capture_default_str();
   sub->add_flag("--sensitivity", options->sensitivity,
                 "Also run each CFD model with half the cell size and with half the time step, and compare each with "
-                "the DEM (out/STUDY/sensitivity/; the report says how far each metric moved)");
+                "the DEM (STUDY_DIR/sensitivity/; the report says how far each metric moved)");
+  sub->add_option("--out", options->out, "The study's folder (default out/NAME, NAME the study's name)");
+  sub->add_option("--jobs", options->jobs,
+                  "Stages run at once: the CFD models side by side and beside the DEM (default: the cores over the "
+                  "larger of --threads and --np; 1 runs one stage after another)")
+      ->check(whole_count(1024));
   return {sub, [options] {
             using Clock = std::chrono::steady_clock;
             const auto start = Clock::now();
             const Study loaded = options->study.load();
-            // Held to the end: a second study of the same name is refused while this one runs.
-            const io::OutputFolder folder(fs::path("out") / loaded.name, io::this_command(), holds_study_output);
+            const fs::path out = options->out.empty() ? default_output_dir(loaded) : fs::path(options->out);
+            // Held to the end: a second study into the same folder is refused while this one runs.
+            const io::OutputFolder folder(out, io::this_command(), holds_study_output);
             // The continuum models' constants the study leaves unset, measured on its
-            // powder (cached in out/STUDY/calibrate/ for as long as the powder is the same).
+            // powder (cached in STUDY_DIR/calibrate/ for as long as the powder is the same).
             fmt::print("== calibrate\n");
             const auto calibrate_start = Clock::now();
             bool calibration_ran = false;
-            const Study study = calibrate::apply_calibration(loaded, calibrate::calibration_for(loaded, {options->threads, options->quiet, {}}, &calibration_ran));
+            const Study study = calibrate::apply_calibration(
+                loaded, calibrate::calibration_for(loaded, {options->threads, options->quiet, {}, out}, &calibration_ran));
             const double calibrate_seconds = std::chrono::duration<double>(Clock::now() - calibrate_start).count();
             if (!calibration_ran) fmt::print("== calibrate: up to date, skipped\n");
-            const fs::path out = fs::path("out") / study.name;
             const std::string resolved = to_toml(study);
             fs::create_directories(out / "plots");
             io::write_file_atomically(out / "study.toml", resolved);
@@ -157,111 +153,138 @@ Command add_study_command(CLI::App& app) {
             // diefill reruns every stage).
             std::error_code ec;
             const auto built = fs::last_write_time("/proc/self/exe", ec).time_since_epoch().count();
-            const Stages stages(out / ".stages", std::to_string(std::hash<std::string>{}(resolved)) + "-" + std::to_string(built));
+            const int jobs = options->jobs > 0 ? options->jobs : default_jobs(options->threads, options->processors);
             const fs::path scripts = fs::path(DIEFILL_SOURCE_DIR) / "scripts";
             const fs::path report = fs::path(DIEFILL_SOURCE_DIR) / "report";
+            std::vector<std::string> order{"dem"};  // study.json lists the stages in this order
 
-            nlohmann::json record{{"study", study.name}, {"stages", nlohmann::json::array()}};
-            record["stages"].push_back(calibration_ran ? nlohmann::json{{"name", "calibrate"}, {"status", "ran"}, {"seconds", calibrate_seconds}}
-                                                       : nlohmann::json{{"name", "calibrate"}, {"status", "skipped, up to date"}});
-            bool upstream_ran = options->force;
-            // Runs a stage unless it is up to date; `always_after_upstream`: a downstream stage.
-            auto stage = [&](const std::string& name, const std::function<void()>& body) {
-              if (!upstream_ran && stages.up_to_date(name)) {
-                fmt::print("== {}: up to date, skipped (--force runs it)\n", name);
-                record["stages"].push_back({{"name", name}, {"status", "skipped, up to date"}});
-                return;
-              }
-              fmt::print("== {}\n", name);
-              std::fflush(stdout);
-              stages.started(name);
-              const auto t0 = Clock::now();
-              body();
-              const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-              stages.done(name);
-              upstream_ran = true;
-              record["stages"].push_back({{"name", name}, {"status", "ran"}, {"seconds", seconds}});
-            };
-
-            stage("dem", [&] {
-              dem::RunOptions run;
-              run.out_dir = out / "dem";
-              run.quiet = options->quiet;
-              run.threads = options->threads;
-              const auto s = dem::run_study(study, run);
-              if (s.interrupted) throw Interrupted(interrupted_stage("dem"));
-              fmt::print("DEM: {} particles, {} cycles, t = {:.4g} s, {}; {:.1f} s\n", s.particles, s.cycles, s.time,
-                         s.end_reason, s.wall_seconds);
-            });
-            // The DEM again with other seeds (dem.replicates), for the spread of its metrics.
+            // What the stages share, all made before the stages start: each lives longer than the
+            // StageRunner, whose end waits for every stage's thread.
             const std::vector<compare::ReplicateRun> replicates = compare::dem_replicates(study, out);
-            if (!replicates.empty()) {
-              stage("dem-replicates", [&] {
-                fs::remove_all(out / "dem-replicates");
-                for (const compare::ReplicateRun& replicate : replicates) {
+            if (!replicates.empty()) order.push_back("dem-replicates");
+            const std::vector<std::string> cfd_models = cfd_models_to_run(study);
+            const std::vector<compare::SensitivityVariant> variants =
+                options->sensitivity ? compare::sensitivity_variants(study) : std::vector<compare::SensitivityVariant>{};
+            std::promise<bool> dem_promise;  // whether the DEM ran (its comparisons then run again)
+            std::shared_future<bool> dem_ran = dem_promise.get_future().share();
+            // The comparisons read HDF5 files, and the serial HDF5 library is for one thread at a time.
+            std::mutex hdf5;
+            const bool side_by_side = jobs > 1;
+            // A CFD case written and run; beside other stages its progress comes as whole lines now and then.
+            auto run_cfd_case = [&](StageRunner& stages, const Study& s, const std::string& model, const fs::path& dir,
+                                    const std::string& stage) {
+              const io::OutputFolder case_folder(dir, io::this_command(), cfd::is_case_folder);
+              const cfd::CaseInfo info = cfd::write_case(s, model, dir, {options->processors, dem::generated_solid_area(study)});
+              cfd::RunOptions run;
+              run.quiet = options->quiet;
+              if (side_by_side) {
+                run.on_progress = [&stages, stage, last = Clock::time_point{}](const std::string& line) mutable {
+                  if (Clock::now() - last < std::chrono::seconds(30)) return;
+                  last = Clock::now();
+                  stages.say(fmt::format("   [{}] {}", stage, line));
+                };
+              }
+              try {
+                return cfd::run_case(info, run);
+              } catch (const cfd::CfdInterrupted&) {
+                throw Interrupted(interrupted_stage(stage));
+              }
+            };
+            StageRunner stages(StageMarks(out / ".stages", std::to_string(std::hash<std::string>{}(resolved)) + "-" +
+                                                               std::to_string(built)),
+                               jobs, options->force);
+            // The DEM, then its replicates (other seeds, dem.replicates) for the spread of its metrics.
+            stages.start([&, promise = &dem_promise] {
+              try {
+                bool ran = stages.run("dem", false, [&] {
                   dem::RunOptions run;
-                  run.out_dir = replicate.dir;
+                  run.out_dir = out / "dem";
                   run.quiet = options->quiet;
                   run.threads = options->threads;
-                  const auto s = dem::run_study(compare::with_seed(study, replicate.seed), run);
-                  if (s.interrupted) throw Interrupted(interrupted_stage("dem-replicates"));
-                  fmt::print("DEM seed {}: {} particles, t = {:.4g} s, {}; {:.1f} s\n", replicate.seed, s.particles,
-                             s.time, s.end_reason, s.wall_seconds);
+                  const auto s = dem::run_study(study, run);
+                  if (s.interrupted) throw Interrupted(interrupted_stage("dem"));
+                  stages.say(fmt::format("DEM: {} particles, {} cycles, t = {:.4g} s, {}; {:.1f} s", s.particles,
+                                         s.cycles, s.time, s.end_reason, s.wall_seconds));
+                });
+                if (!replicates.empty()) {
+                  ran = stages.run("dem-replicates", ran, [&] {
+                    fs::remove_all(out / "dem-replicates");
+                    for (const compare::ReplicateRun& replicate : replicates) {
+                      dem::RunOptions run;
+                      run.out_dir = replicate.dir;
+                      run.quiet = options->quiet;
+                      run.threads = options->threads;
+                      const auto s = dem::run_study(compare::with_seed(study, replicate.seed), run);
+                      if (s.interrupted) throw Interrupted(interrupted_stage("dem-replicates"));
+                      stages.say(fmt::format("DEM seed {}: {} particles, t = {:.4g} s, {}; {:.1f} s", replicate.seed,
+                                             s.particles, s.time, s.end_reason, s.wall_seconds));
+                    }
+                  }) || ran;
                 }
-              });
-            }
-            const bool dem_ran = upstream_ran;
-            const std::vector<std::string> cfd_models = cfd_models_to_run(study);
+                promise->set_value(ran);
+              } catch (...) {
+                promise->set_exception(std::current_exception());
+                throw;
+              }
+            });
+
             if (cfd_models.empty()) {
               for (const std::string& model : study.cfd.models) {
                 for (const std::string& name : {"cfd-" + model, "compare-" + model}) {
-                  record["stages"].push_back({{"name", name}, {"status", "skipped: moving walls the CFD cannot have"}});
+                  order.push_back(name);
+                  stages.record(name, "skipped: moving walls the CFD cannot have");
                 }
               }
             }
             for (const std::string& model : cfd_models) {
-              upstream_ran = options->force;  // CFD models do not depend on DEM
-              stage("cfd-" + model, [&] {
-                const io::OutputFolder case_folder(out / "cfd" / model, io::this_command(), cfd::is_case_folder);
-                const cfd::CaseInfo info = cfd::write_case(study, model, out / "cfd" / model, {options->processors, dem::generated_solid_area(study)});
-                cfd::RunOptions run;
-                run.quiet = options->quiet;
-                const cfd::RunSummary s = cfd::run_case(info, run);
-                fmt::print("CFD {}: t = {} s, {:.1f} s\n", model, s.last_time, s.wall_seconds);
-              });
-              upstream_ran = upstream_ran || dem_ran;
-              stage("compare-" + model, [&] {
-                compare::CompareOptions o;
-                o.model = model;
-                compare::run_compare(study, o);
-                fmt::print("compare {}: {}\n", model, (out / "compare" / model).string());
+              order.push_back("cfd-" + model);
+              order.push_back("compare-" + model);
+              stages.start([&, model] {
+                const bool cfd_ran = stages.run("cfd-" + model, false, [&] {
+                  const cfd::RunSummary s = run_cfd_case(stages, study, model, out / "cfd" / model, "cfd-" + model);
+                  stages.say(fmt::format("CFD {}: t = {} s, {:.1f} s", model, s.last_time, s.wall_seconds));
+                });
+                const bool upstream_ran = dem_ran.get() || cfd_ran;  // the DEM's failure is this chain's too
+                const std::lock_guard<std::mutex> one_at_a_time(hdf5);
+                stages.run("compare-" + model, upstream_ran, [&] {
+                  compare::CompareOptions o;
+                  o.model = model;
+                  o.study_dir = out;
+                  compare::run_compare(study, o);
+                  stages.say(fmt::format("compare {}: {}", model, (out / "compare" / model).string()));
+                });
               });
             }
             // Each model again at half the cell size and half the time step, against the same DEM.
             for (const std::string& model : options->sensitivity ? cfd_models : std::vector<std::string>{}) {
-              for (const compare::SensitivityVariant& variant : compare::sensitivity_variants(study)) {
-                upstream_ran = options->force || dem_ran;
-                stage("sensitivity-" + model + "-" + variant.name, [&] {
-                  const fs::path dir = compare::sensitivity_dir(out, model, variant.name);
-                  fmt::print("{} {}: {}\n", model, variant.name, variant.description);
-                  const cfd::CaseInfo info = cfd::write_case(variant.study, model, dir / "case",
-                                                             {options->processors, dem::generated_solid_area(study)});
-                  cfd::RunOptions run;
-                  run.quiet = options->quiet;
-                  cfd::run_case(info, run);
-                  compare::CompareOptions o;
-                  o.model = model;
-                  o.cfd_case = dir / "case";
-                  o.out_dir = dir / "compare";
-                  compare::run_compare(variant.study, o);
-                  nlohmann::json record_variant{{"model", model}, {"variant", variant.name},
-                                                {"description", variant.description}};
-                  io::write_file_atomically(dir / "variant.json", record_variant.dump(2) + "\n");
+              for (const compare::SensitivityVariant& variant : variants) {
+                const std::string name = "sensitivity-" + model + "-" + variant.name;
+                order.push_back(name);
+                stages.start([&, model, variant, name] {
+                  const bool upstream_ran = dem_ran.get();
+                  stages.run(name, upstream_ran, [&] {
+                    const fs::path dir = compare::sensitivity_dir(out, model, variant.name);
+                    stages.say(fmt::format("{} {}: {}", model, variant.name, variant.description));
+                    run_cfd_case(stages, variant.study, model, dir / "case", name);
+                    const std::lock_guard<std::mutex> one_at_a_time(hdf5);
+                    compare::CompareOptions o;
+                    o.model = model;
+                    o.study_dir = out;
+                    o.cfd_case = dir / "case";
+                    o.out_dir = dir / "compare";
+                    compare::run_compare(variant.study, o);
+                    nlohmann::json record_variant{{"model", model}, {"variant", variant.name},
+                                                  {"description", variant.description}};
+                    io::write_file_atomically(dir / "variant.json", record_variant.dump(2) + "\n");
+                  });
                 });
               }
             }
-            upstream_ran = true;  // plots and report are cheap: always redrawn
-            stage("plots", [&] {
+            stages.wait();
+
+            // Plots and report are cheap: always redrawn.
+            order.push_back("plots");
+            stages.run("plots", true, [&] {
               const std::string py = "/usr/bin/python3 ";
               auto plot = [](const std::string& command) { return run_script(command, "plots"); };
               int failures = plot(py + quoted(scripts / "plot_die.py") + " " + quoted(out / "study.toml") + " -o " +
@@ -298,9 +321,15 @@ Command add_study_command(CLI::App& app) {
                                      quoted(out / "plots") + " >/dev/null");
               if (failures) throw std::runtime_error(fmt::format("{} plot script(s) failed; see their messages above.", failures));
             });
+            nlohmann::json record{{"study", study.name}, {"jobs", jobs}};
+            record["stages"] = stages.records(order);
+            record["stages"].insert(record["stages"].begin(),
+                                    calibration_ran
+                                        ? nlohmann::json{{"name", "calibrate"}, {"status", "ran"}, {"seconds", calibrate_seconds}}
+                                        : nlohmann::json{{"name", "calibrate"}, {"status", "skipped, up to date"}});
             record["total_seconds"] = std::chrono::duration<double>(Clock::now() - start).count();
             io::write_file_atomically(out / "study.json", record.dump(2) + "\n");
-            stage("report", [&] {
+            stages.run("report", true, [&] {
               if (run_script("/usr/bin/python3 " + quoted(report / "make_report.py") + " " + quoted(out) + " >/dev/null", "report") != 0) {
                 throw std::runtime_error("the report generator failed; see its message above.");
               }
