@@ -1104,8 +1104,8 @@ void Simulation<dim>::report_escape(std::size_t p) const {
     if (nearest) {
       through = nearest->kind == geometry::EdgeKind::atmosphere
                     ? fmt::format(" through the open edge {}", nearest->index)
-                    : fmt::format(" through the {} edge {} (it passed through a solid edge: the time step or the "
-                                  "wall stiffness is too low)",
+                    : fmt::format(" through the {} edge {} (it passed through a solid edge: the time step is "
+                                  "too large or the wall stiffness too low)",
                                   geometry::to_string(nearest->kind), nearest->index);
     }
   }

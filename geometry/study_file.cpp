@@ -588,7 +588,7 @@ Powder read_powder(Section s, const Die& die) {
   return p;
 }
 
-DemSettings read_dem(Section s) {
+DemSettings read_dem(Section s, const Powder& powder) {
   DemSettings d;
   d.seed = static_cast<unsigned>(s.integer("seed", 1, 0, 4294967295L, "a whole number in [0, 2^32)"));
   d.replicates = static_cast<int>(s.integer("replicates", 1, 1, 32, "a number of DEM runs in [1, 32] (1: no replicates)"));
@@ -599,6 +599,23 @@ DemSettings read_dem(Section s) {
     d.time_step.fixed_cycles = t.integer("fixed_cycles", 1000, 0, 1'000'000'000'000L, "a cycle count >= 0");
     d.time_step.safety = t.number("safety", 0.8, [](double v) { return v > 0.0 && v <= 1.0; },
                                   "a safety factor in (0, 1] on the critical time step");
+    // The fixed step is for the first cycles, before the particles touch (free fall).
+    // A particle that moves more than its diameter in one step can pass through
+    // another particle or a wall without the contact being seen: refused here,
+    // not found later as a particle that left the die.
+    if (d.time_step.fixed_cycles > 0) {
+      const double g = 9.81;  // the DEM's gravity, m/s^2
+      const double fall_speed = g * d.time_step.fixed * static_cast<double>(d.time_step.fixed_cycles);
+      const double step_move = fall_speed * d.time_step.fixed;
+      if (step_move > 2.0 * powder.radius_min) {
+        t.fail("fixed", fmt::format(
+                            "the step of the first {} cycles (fixed_cycles): by their end a particle falling freely "
+                            "moves {:.3g} m in one step, more than the smallest particle's diameter {:g} m "
+                            "(powder.radius_min), so contacts would be missed. Keep 9.81 x fixed^2 x fixed_cycles "
+                            "under 2 radius_min: lower dem.time_step.fixed or dem.time_step.fixed_cycles.",
+                            d.time_step.fixed_cycles, step_move, 2.0 * powder.radius_min));
+      }
+    }
     t.finish();
   }
   {
@@ -1031,7 +1048,7 @@ Study parse_study(const std::string& text, const std::filesystem::path& file, co
   }
   study.die = read_die(top.section("die", true));
   study.powder = read_powder(top.section("powder", true), study.die);
-  study.dem = read_dem(top.section("dem", true));
+  study.dem = read_dem(top.section("dem", true), study.powder);
   check_dem_against_die(study, context);
   study.cfd = read_cfd(top.section("cfd", true), study.die);
   study.compare = read_compare(top.section("compare"), study.die);

@@ -66,6 +66,13 @@ cp "$model1" "$work/keep.toml"
 expect_error svg-onto-study "--svg .*keep.toml: that is the study file itself" -- check "$work/keep.toml" --svg "$work/keep.toml"
 cmp -s "$model1" "$work/keep.toml" || fail "svg-onto-study: the study file was changed"
 # An unwritable SVG path is reported and nothing is left behind.
+# A fixed step in which a falling particle would move more than its diameter: refused on load, so by check too.
+expect_error fixed-step-too-large "dem.time_step.fixed = 0.1: the step of the first 500 cycles .* moves .* more than the smallest particle's diameter" -- \
+  check "$source_dir/studies/ci-small.toml" --set dem.time_step.fixed=0.1
+# diefill study's own options, refused before anything runs.
+: >"$work/a-file"
+expect_error study-out-a-file "$work/a-file exists and is not a folder" -- study "$model1" --out "$work/a-file"
+expect_error study-jobs-zero "--jobs: must be a whole number from 1 to 1024, not 0" -- study "$model1" --jobs 0
 expect_error unwritable-svg "cannot write $work/no/such/dir/die.svg" -- check "$model1" --svg "$work/no/such/dir/die.svg"
 [ -z "$(ls "$work" | grep '\.tmp\.')" ] || fail "a temporary file was left behind"
 

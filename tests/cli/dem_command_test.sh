@@ -18,8 +18,14 @@ for f in summary.json checkpoint.h5 frames/frame_000000.h5 vtk/particles.pvd vtk
   [ -f "$work/ok/$f" ] || fail "missing output $f"
 done
 
+# A fixed step above the critical step of the contacts the particles land in (800 cycles:
+# they land by about cycle 300, moving under 3 mm a step, so the load check lets it pass).
 expect_error step-above-critical "fixed.*critical|critical.*lower dem.time_step.fixed" -- \
-  dem "$study" --quiet --out "$work/dt" --set dem.time_step.fixed=1e-3 --set dem.time_step.fixed_cycles=100000
+  dem "$study" --quiet --out "$work/dt" --set dem.time_step.fixed=1e-3 --set dem.time_step.fixed_cycles=800
+# One in which a falling particle would move more than its diameter: refused on load, nothing run.
+expect_error step-past-contacts "dem.time_step.fixed = 0.001: the step of the first 100000 cycles .* more than the smallest particle's diameter" -- \
+  dem "$study" --quiet --out "$work/dt-far" --set dem.time_step.fixed=1e-3 --set dem.time_step.fixed_cycles=100000
+[ ! -e "$work/dt-far" ] || fail "step-past-contacts: the output folder was created"
 expect_error fill-too-small "holds [0-9]+ particles" -- \
   dem "$study" --quiet --out "$work/fill" --set powder.fill.count=330
 expect_error leak "left the die .* open edge 10" -- \
@@ -101,9 +107,10 @@ expect_error resume-end-passed "dem.end.time: 1 in the checkpoint, 0.7 now" -- \
   dem "$study" "${long[@]}" --out "$work/extended" --resume --set dem.end.time=0.7
 expect_error resume-frame-interval "dem.output.frame_interval: 0.05 in the checkpoint, 0.01 now" -- \
   dem "$study" "${long[@]}" --out "$work/extended" --resume --set dem.output.frame_interval=0.01
-# One that changes nothing of it (a comment in the study file) goes on; its end limits as
-# before, a run that ended at equilibrium stays as it ended (no cycle added).
-{ cat "$study"; echo "# a note added after the run"; } >"$work/commented.toml"
+# One that changes nothing of it (a comment in the study file, the file renamed, so
+# the study's name with it) goes on; its end limits as before, a run that ended at
+# equilibrium stays as it ended (no cycle added).
+{ grep -v '^name = ' "$study"; echo "# a note added after the run"; } >"$work/commented.toml"
 cycles() { /usr/bin/python3 -c "import json, sys; print(json.load(open(sys.argv[1]))['cycles'])" "$1/summary.json"; }
 before=$(cycles "$work/ok")
 "$diefill" dem "$work/commented.toml" --quiet --out "$work/ok" --resume >"$work/commented.log" 2>&1 ||
@@ -129,7 +136,7 @@ cmp -s "$work/damaged/checkpoint.h5" "$work/damaged.h5" || fail "resume-damaged:
 
 # A study the machine cannot hold is refused up front, with its estimate.
 sed -e 's/^count = 200/packing = 0.5/' -e 's/^radius_min = 0.004/radius_min = 1.0e-5/' \
-    -e 's/^radius_max = 0.005/radius_max = 1.0e-5/' "$study" >"$work/huge.toml"
+    -e 's/^radius_max = 0.005/radius_max = 1.0e-5/' -e 's/fixed_cycles = 500/fixed_cycles = 0/' "$study" >"$work/huge.toml"
 free_bytes=$(df --output=avail -B1 "$work" | tail -1)
 if [ "$free_bytes" -lt 700000000000 ]; then  # the 40 million particles' frames need ~717 GiB
   expect_error too-much-disk "would write about [0-9.]+ GiB .* frames" -- dem "$work/huge.toml" --out "$work/huge"
