@@ -6,20 +6,19 @@ import argparse
 import glob
 from pathlib import Path
 
-import h5py
 import numpy as np
 from matplotlib.animation import FuncAnimation, PillowWriter
 from matplotlib.collections import PatchCollection
 from matplotlib.patches import Circle
 
-from plotlib import die_edges, draw_die, plt, text_attr
+from plotlib import die_edges, draw_die, open_h5, plt, text_attr
 
 
 def dem_animation(dem_dir, output):
     frames = sorted(glob.glob(str(dem_dir / "frames" / "frame_*.h5")))
     if not frames:
         return
-    with h5py.File(frames[-1], "r") as f:
+    with open_h5(frames[-1]) as f:
         study, edges = text_attr(f, "study_name"), die_edges(text_attr(f, "study_text"))
         radius = f["particles/radius"][:]
     fig, ax = plt.subplots(figsize=(5, 7))
@@ -31,7 +30,7 @@ def dem_animation(dem_dir, output):
     title = ax.set_title("")
 
     def draw(k):
-        with h5py.File(frames[k], "r") as f:
+        with open_h5(frames[k]) as f:
             position, velocity, time = f["particles/position"][:], f["particles/velocity"][:], float(f.attrs["time"])
         disks.set_paths([Circle(p, r) for p, r in zip(position, radius)])
         speed = np.linalg.norm(velocity, axis=1)
@@ -49,9 +48,9 @@ def cfd_animation(compare_dir, output):
     series = compare_dir / "series.h5"
     if not series.exists():
         return
-    with h5py.File(compare_dir / "compare.h5", "r") as f:
+    with open_h5(compare_dir / "compare.h5") as f:
         study, model, edges = text_attr(f, "study_name"), text_attr(f, "model"), die_edges(text_attr(f, "study_text"))
-    with h5py.File(series, "r") as f:
+    with open_h5(series) as f:
         times, alpha = f["cfd/time"][:], f["cfd/alpha"][:]
         g = f["grid"].attrs
         spacing, x0, y0 = float(g["spacing"]), float(g["origin_x"]), float(g["origin_y"])

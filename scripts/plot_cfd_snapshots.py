@@ -4,10 +4,9 @@ with velocity vectors at chosen times, and the final pressure (figure 12).
     plot_cfd_snapshots.py out/STUDY/compare/MODEL -o DIR [--times 0.2 0.35 0.5 1.0]"""
 import argparse
 
-import h5py
 import numpy as np
 
-from plotlib import CompareResult, draw_die, plt, save
+from plotlib import CompareResult, draw_die, open_h5, plt, save
 
 
 def main():
@@ -17,7 +16,7 @@ def main():
     parser.add_argument("--times", type=float, nargs="*", help="times to draw (default: four spread over the run)")
     args = parser.parse_args()
     c = CompareResult(args.compare_dir)
-    with h5py.File(c.dir / "series.h5", "r") as f:
+    with open_h5(c.dir / "series.h5") as f:
         times, alpha, pressure, velocity = f["cfd/time"][:], f["cfd/alpha"][:], f["cfd/p"][:], f["cfd/velocity"][:]
     if not len(times):
         raise SystemExit(f"{c.dir}/series.h5 holds no CFD time")

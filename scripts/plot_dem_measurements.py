@@ -7,11 +7,10 @@ import csv
 import glob
 from pathlib import Path
 
-import h5py
 import numpy as np
 from matplotlib.patches import Circle
 
-from plotlib import die_edges, draw_die, plt, save, text_attr
+from plotlib import die_edges, draw_die, open_h5, plt, save, text_attr
 
 
 def main():
@@ -23,7 +22,7 @@ def main():
     frames = sorted(glob.glob(str(dem / "frames" / "frame_*.h5")))
     if not frames:
         raise SystemExit(f"{dem}: no DEM frames; run `diefill dem STUDY` first.")
-    with h5py.File(frames[-1], "r") as f:
+    with open_h5(frames[-1]) as f:
         study, text, time = text_attr(f, "study_name"), text_attr(f, "study_text"), float(f.attrs["time"])
         dimension = int(f.attrs.get("dimension", 2))
     # The densest packing of equal disks (2D) or spheres (3D) as a reference.
@@ -58,7 +57,7 @@ def main():
 
     history = dem / "history.h5"
     if history.exists():
-        with h5py.File(history, "r") as f:
+        with open_h5(history) as f:
             ids, t, v = f["id"][:], f["time"][:], f["velocity"][:]
         fig, ax = plt.subplots(figsize=(8, 4.5))
         for k, pid in enumerate(ids[:12]):

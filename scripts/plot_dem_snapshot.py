@@ -7,14 +7,12 @@ chains as lines whose width is proportional to the normal force (figure 22).
         [--colour speed|solid_fraction] [--no-chains] [--svg]
 """
 import argparse
-import sys
 
-import h5py
 import numpy as np
 from matplotlib.collections import LineCollection, PatchCollection
 from matplotlib.patches import Circle
 
-from plotlib import EDGE_STYLE, die_edges, plt, text_attr
+from plotlib import EDGE_STYLE, die_edges, open_h5, plt, text_attr
 
 
 def local_solid_fraction(position, radius, window):
@@ -51,11 +49,7 @@ def main():
     parser.add_argument("--svg", action="store_true", help="also write an SVG beside the PNG")
     args = parser.parse_args()
 
-    try:
-        f = h5py.File(args.frame, "r")
-    except OSError as error:
-        sys.exit(f"plot_dem_snapshot: cannot read {args.frame}: {error}")
-    with f:
+    with open_h5(args.frame) as f:
         position = f["particles/position"][:]
         radius = f["particles/radius"][:]
         velocity = f["particles/velocity"][:]

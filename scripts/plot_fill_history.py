@@ -4,9 +4,8 @@
     plot_fill_history.py out/STUDY/compare/MODEL -o DIR"""
 import argparse
 
-import h5py
 
-from plotlib import CompareResult, plt, save, text_attr
+from plotlib import CompareResult, open_h5, plt, save, text_attr
 
 
 def main():
@@ -15,7 +14,7 @@ def main():
     parser.add_argument("-o", "--output", required=True)
     args = parser.parse_args()
     c = CompareResult(args.compare_dir)
-    with h5py.File(c.dir / "series.h5", "r") as f:
+    with open_h5(c.dir / "series.h5") as f:
         names = text_attr(f, "region_names").split(",")
         dem_t, dem = f["dem/time"][:], f["dem/region_solid_fraction"][:]
         cfd_t, cfd = f["cfd/time"][:], f["cfd/region_solid_fraction"][:]

@@ -2,6 +2,7 @@
 CSV, JSON) and drawing the die, so that every figure has the same look:
 axes in metres, colour bars with units, a title naming study, model and time.
 Run with /usr/bin/python3 (Debian's, which has matplotlib, h5py and numpy)."""
+import contextlib
 import json
 import sys
 import tomllib
@@ -13,6 +14,23 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402,F401  (re-exported)
 import numpy as np  # noqa: E402
+
+
+@contextlib.contextmanager
+def open_h5(path):
+    """An HDF5 output opened for reading. A file that cannot be opened, or lacks
+    what the script reads from it (damaged, cut short, another program's), ends
+    the script with a message naming the file instead of a traceback."""
+    try:
+        f = h5py.File(path, "r")
+    except OSError as error:
+        sys.exit(f"{path}: cannot read it as HDF5 ({error}); rerun the stage that wrote it.")
+    with f:
+        try:
+            yield f
+        except (KeyError, OSError, ValueError, TypeError) as error:
+            sys.exit(f"{path}: damaged or not a DieFill output ({type(error).__name__}: {error}); "
+                     "rerun the stage that wrote it.")
 
 
 def text_attr(h5, name):
@@ -50,7 +68,7 @@ class CompareResult:
         path = self.dir / "compare.h5"
         if not path.exists():
             sys.exit(f"{path}: no comparison here; run `diefill compare STUDY --model M` first.")
-        with h5py.File(path, "r") as f:
+        with open_h5(path) as f:
             self.study = text_attr(f, "study_name")
             self.study_text = text_attr(f, "study_text")
             self.model = text_attr(f, "model")

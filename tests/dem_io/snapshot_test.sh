@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Shows that the snapshot writer draws a DEM frame of the CI study (disks, force
 # chains, the die) to a valid PNG with real content, coloured either way, and
-# that a missing frame gets a clear message.
+# that a missing, cut-short or foreign frame gets a message naming the file
+# (never a Python traceback), from the snapshot and the measurement plots alike.
 set -u
 diefill=$1
 source_dir=$2
@@ -30,4 +31,19 @@ if "$source_dir/scripts/plot_dem_snapshot.py" "$work/none.h5" -o "$work/x.png" 2
   echo "FAIL: a missing frame was accepted"; exit 1
 fi
 grep -q "cannot read" "$work/err" || { echo "FAIL: unclear message: $(cat "$work/err")"; exit 1; }
+# A frame cut short (a full disk, a copy stopped halfway) and an HDF5 file
+# without the DEM's datasets, inside a DEM output folder.
+cp -r "$work/dem" "$work/damaged"
+head -c 4000 "$frame" >"$work/damaged/frames/$(basename "$frame")"
+/usr/bin/python3 -c 'import h5py, sys; h5py.File(sys.argv[1], "w").attrs["time"] = 0.0' "$work/foreign.h5"
+expect_named() {  # expect_named FILE COMMAND...: fails, names FILE, no traceback
+  local file=$1; shift
+  if "$@" >/dev/null 2>"$work/err"; then echo "FAIL: $* accepted $file"; exit 1; fi
+  grep -qF "$file" "$work/err" || { echo "FAIL: $* does not name $file: $(cat "$work/err")"; exit 1; }
+  if grep -q Traceback "$work/err"; then echo "FAIL: $* ended in a traceback: $(cat "$work/err")"; exit 1; fi
+}
+damaged="$work/damaged/frames/$(basename "$frame")"
+expect_named "$damaged" "$source_dir/scripts/plot_dem_snapshot.py" "$damaged" -o "$work/x.png"
+expect_named "$work/foreign.h5" "$source_dir/scripts/plot_dem_snapshot.py" "$work/foreign.h5" -o "$work/x.png"
+expect_named "$damaged" /usr/bin/python3 "$source_dir/scripts/plot_dem_measurements.py" "$work/damaged" -o "$work/plots"
 echo "snapshot tests passed"
