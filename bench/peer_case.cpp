@@ -1,4 +1,4 @@
-// Whole-run benchmark on the peers' own initial states (/work/shared/peers):
+// Whole-run benchmark on the peers' own initial states (bench/peers):
 // reads a LAMMPS/LIGGGHTS data file written by the peers' gen_data.py (or by
 // --settle), builds the same box, contact parameters, time step, skin and step
 // count as the peers' in.<case>, times the stepping loop only (like LAMMPS's

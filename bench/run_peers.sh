@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Whole-run benchmark: DieFill (bench_peer_case) against LAMMPS and LIGGGHTS on
-# the peers' own cases (/work/shared/peers) and their dense variants
+# the peers' own cases (bench/peers) and their dense variants
 # (bench/peers-dense), same data files, contact parameters, time step, skin
 # and step count, on 1 and 2 cores (DieFill threads, the peers' MPI ranks).
 #
@@ -35,7 +35,7 @@
 set -uo pipefail
 
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)
-peers_src=${DIEFILL_PEERS:-/work/shared/peers}
+peers_src=${DIEFILL_PEERS:-$here/peers}
 ours=${DIEFILL_PEER_CASE:-$here/../build/bench/bench_peer_case}
 reps=1 np2=0 keep=0 steps="" dense_cache=""
 threads="1"

@@ -1,5 +1,5 @@
 // Throughput of the DEM solver on a model-1-like settling bed, the case the
-// peer codes were timed on (/work/shared/peers): 1100 disks of 5-6 mm radius
+// peer codes were timed on (bench/peers): 1100 disks of 5-6 mm radius
 // fall from rest in a box 0.35 m wide and pack; kn = ks = 1e8 N/m, dt = 1e-5 s,
 // viscous damping e = 0.5. Prints particle-steps per second of the step loop.
 //   dem_throughput [steps (default 150000)] [threads (default 1)]
