@@ -17,6 +17,7 @@
 #include "geometry/study_file.hpp"
 #include "io/atomic_write.hpp"
 #include "io/output_folder.hpp"
+#include "io/study_layout.hpp"
 
 namespace diefill::calibrate {
 
@@ -368,7 +369,7 @@ Study apply_calibration(Study s, const Calibration& c) {
 }
 
 fs::path calibration_path(const Study& s, const fs::path& study_dir) {
-  return (study_dir.empty() ? default_output_dir(s) : study_dir) / "calibrate" / "calibration.json";
+  return io::StudyLayout(study_dir.empty() ? default_output_dir(s) : study_dir).calibration_file();
 }
 
 io::OutputFolder hold_calibration_folder(const fs::path& file) {

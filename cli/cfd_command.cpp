@@ -9,6 +9,8 @@
 #include "cli/commands.hpp"
 #include "dem/generation.hpp"
 #include "io/output_folder.hpp"
+#include "io/study_layout.hpp"
+#include "geometry/study_file.hpp"
 
 namespace diefill::cli {
 
@@ -45,7 +47,7 @@ Command add_cfd_command(CLI::App& app) {
             for (const std::string& m : models) cfd::find_model(m);  // every name checked before any run
             const Study study = calibrated(loaded, options->quiet, models);
             const std::filesystem::path root =
-                options->out.empty() ? std::filesystem::path("out") / study.name / "cfd" : std::filesystem::path(options->out);
+                options->out.empty() ? io::StudyLayout(default_output_dir(study)).cfd() : std::filesystem::path(options->out);
             // The cases start with the DEM's powder: the particles it generates.
             const double powder_solid_area = dem::generated_solid_area(study);
             for (const std::string& m : models) {

@@ -6,6 +6,8 @@
 
 #include "cli/commands.hpp"
 #include "dem/io/run.hpp"
+#include "geometry/study_file.hpp"
+#include "io/study_layout.hpp"
 
 namespace diefill::cli {
 
@@ -55,7 +57,7 @@ Command add_dem_command(CLI::App& app) {
             }
             const Study study = options->study.load();
             dem::RunOptions run;
-            run.out_dir = options->out.empty() ? std::filesystem::path("out") / study.name / "dem" : std::filesystem::path(options->out);
+            run.out_dir = options->out.empty() ? io::StudyLayout(default_output_dir(study)).dem() : std::filesystem::path(options->out);
             run.resume = options->resume;
             run.quiet = options->quiet;
             run.threads = options->threads;

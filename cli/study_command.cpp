@@ -29,6 +29,7 @@
 #include "geometry/study_file.hpp"
 #include "io/atomic_write.hpp"
 #include "io/output_folder.hpp"
+#include "io/study_layout.hpp"
 
 namespace diefill::cli {
 
@@ -134,21 +135,21 @@ Command add_study_command(CLI::App& app) {
             using Clock = std::chrono::steady_clock;
             const auto start = Clock::now();
             const Study loaded = options->study.load();
-            const fs::path out = options->out.empty() ? default_output_dir(loaded) : fs::path(options->out);
+            const io::StudyLayout out(options->out.empty() ? default_output_dir(loaded) : fs::path(options->out));
             // Held to the end: a second study into the same folder is refused while this one runs.
-            const io::OutputFolder folder(out, io::this_command(), holds_study_output);
+            const io::OutputFolder folder(out.root(), io::this_command(), holds_study_output);
             // The continuum models' constants the study leaves unset, measured on its
             // powder (cached in STUDY_DIR/calibrate/ for as long as the powder is the same).
             fmt::print("== calibrate\n");
             const auto calibrate_start = Clock::now();
             bool calibration_ran = false;
             const Study study = calibrate::apply_calibration(
-                loaded, calibrate::calibration_for(loaded, {options->threads, options->quiet, {}, out}, &calibration_ran));
+                loaded, calibrate::calibration_for(loaded, {options->threads, options->quiet, {}, out.root()}, &calibration_ran));
             const double calibrate_seconds = std::chrono::duration<double>(Clock::now() - calibrate_start).count();
             if (!calibration_ran) fmt::print("== calibrate: up to date, skipped\n");
             const std::string resolved = to_toml(study);
-            fs::create_directories(out / "plots");
-            io::write_file_atomically(out / "study.toml", resolved);
+            fs::create_directories(out.plots());
+            io::write_file_atomically(out.resolved_study(), resolved);
             // A stage's inputs: the resolved study and the program that runs it (a rebuilt
             // diefill reruns every stage).
             std::error_code ec;
@@ -190,7 +191,7 @@ Command add_study_command(CLI::App& app) {
                 throw Interrupted(interrupted_stage(stage));
               }
             };
-            StageRunner stages(StageMarks(out / ".stages", std::to_string(std::hash<std::string>{}(resolved)) + "-" +
+            StageRunner stages(StageMarks(out.stage_marks(), std::to_string(std::hash<std::string>{}(resolved)) + "-" +
                                                                std::to_string(built)),
                                jobs, options->force);
             // The DEM, then its replicates (other seeds, dem.replicates) for the spread of its metrics.
@@ -198,7 +199,7 @@ Command add_study_command(CLI::App& app) {
               try {
                 bool ran = stages.run("dem", false, [&] {
                   dem::RunOptions run;
-                  run.out_dir = out / "dem";
+                  run.out_dir = out.dem();
                   run.quiet = options->quiet;
                   run.threads = options->threads;
                   const auto s = dem::run_study(study, run);
@@ -208,7 +209,7 @@ Command add_study_command(CLI::App& app) {
                 });
                 if (!replicates.empty()) {
                   ran = stages.run("dem-replicates", ran, [&] {
-                    fs::remove_all(out / "dem-replicates");
+                    fs::remove_all(out.dem_replicates());
                     for (const compare::ReplicateRun& replicate : replicates) {
                       dem::RunOptions run;
                       run.out_dir = replicate.dir;
@@ -241,7 +242,7 @@ Command add_study_command(CLI::App& app) {
               order.push_back("compare-" + model);
               stages.start([&, model] {
                 const bool cfd_ran = stages.run("cfd-" + model, false, [&] {
-                  const cfd::RunSummary s = run_cfd_case(stages, study, model, out / "cfd" / model, "cfd-" + model);
+                  const cfd::RunSummary s = run_cfd_case(stages, study, model, out.cfd_case(model), "cfd-" + model);
                   stages.say(fmt::format("CFD {}: t = {} s, {:.1f} s", model, s.last_time, s.wall_seconds));
                 });
                 const bool upstream_ran = dem_ran.get() || cfd_ran;  // the DEM's failure is this chain's too
@@ -249,9 +250,9 @@ Command add_study_command(CLI::App& app) {
                 stages.run("compare-" + model, upstream_ran, [&] {
                   compare::CompareOptions o;
                   o.model = model;
-                  o.study_dir = out;
+                  o.study_dir = out.root();
                   compare::run_compare(study, o);
-                  stages.say(fmt::format("compare {}: {}", model, (out / "compare" / model).string()));
+                  stages.say(fmt::format("compare {}: {}", model, out.comparison(model).string()));
                 });
               });
             }
@@ -263,13 +264,13 @@ Command add_study_command(CLI::App& app) {
                 stages.start([&, model, variant, name] {
                   const bool upstream_ran = dem_ran.get();
                   stages.run(name, upstream_ran, [&] {
-                    const fs::path dir = compare::sensitivity_dir(out, model, variant.name);
+                    const fs::path dir = out.sensitivity(model, variant.name);
                     stages.say(fmt::format("{} {}: {}", model, variant.name, variant.description));
                     run_cfd_case(stages, variant.study, model, dir / "case", name);
                     const std::lock_guard<std::mutex> one_at_a_time(hdf5);
                     compare::CompareOptions o;
                     o.model = model;
-                    o.study_dir = out;
+                    o.study_dir = out.root();
                     o.cfd_case = dir / "case";
                     o.out_dir = dir / "compare";
                     compare::run_compare(variant.study, o);
@@ -287,38 +288,38 @@ Command add_study_command(CLI::App& app) {
             stages.run("plots", true, [&] {
               const std::string py = "/usr/bin/python3 ";
               auto plot = [](const std::string& command) { return run_script(command, "plots"); };
-              int failures = plot(py + quoted(scripts / "plot_die.py") + " " + quoted(out / "study.toml") + " -o " +
-                                        quoted(out / "plots" / "die") + " >/dev/null");
-              if (fs::exists(out / "calibrate" / "packing.csv") && fs::exists(out / "calibrate" / "repose.csv")) {
-                failures += plot(py + quoted(scripts / "plot_calibration.py") + " " + quoted(out / "calibrate") +
-                                       " -o " + quoted(out / "plots" / "calibration.png") + " >/dev/null");
+              int failures = plot(py + quoted(scripts / "plot_die.py") + " " + quoted(out.resolved_study()) + " -o " +
+                                        quoted(out.plots() / "die") + " >/dev/null");
+              if (fs::exists(out.calibration() / "packing.csv") && fs::exists(out.calibration() / "repose.csv")) {
+                failures += plot(py + quoted(scripts / "plot_calibration.py") + " " + quoted(out.calibration()) +
+                                       " -o " + quoted(out.plots() / "calibration.png") + " >/dev/null");
               }
-              failures += plot(py + quoted(scripts / "plot_dem_measurements.py") + " " + quoted(out / "dem") +
-                                     " -o " + quoted(out / "plots") + " >/dev/null");
+              failures += plot(py + quoted(scripts / "plot_dem_measurements.py") + " " + quoted(out.dem()) +
+                                     " -o " + quoted(out.plots()) + " >/dev/null");
               // DEM snapshots at a few times, like the reference study's figures 19-25.
               std::vector<fs::path> frames;
-              for (const auto& e : fs::directory_iterator(out / "dem" / "frames")) frames.push_back(e.path());
+              for (const auto& e : fs::directory_iterator(out.dem() / "frames")) frames.push_back(e.path());
               std::sort(frames.begin(), frames.end());
               for (size_t k : {frames.size() / 4, frames.size() / 2, frames.size() - 1}) {
                 if (frames.empty()) break;
                 failures += plot(py + quoted(scripts / "plot_dem_snapshot.py") + " " + quoted(frames[k]) + " -o " +
-                                       quoted(out / "plots" / fmt::format("dem_snapshot_{:06d}.png", k)) + " >/dev/null");
+                                       quoted(out.plots() / fmt::format("dem_snapshot_{:06d}.png", k)) + " >/dev/null");
               }
               // Feed-shoe and vibration results (dem/fill_metrics.json): the density map and wall forces.
-              if (fs::exists(out / "dem" / "fill_metrics.json") && fs::exists(out / "dem" / "density_map.csv")) {
-                failures += plot(py + quoted(scripts / "plot_feed_shoe.py") + " " + quoted(out / "dem") + " -o " +
-                                       quoted(out / "plots") + " >/dev/null");
+              if (fs::exists(out.dem() / "fill_metrics.json") && fs::exists(out.dem() / "density_map.csv")) {
+                failures += plot(py + quoted(scripts / "plot_feed_shoe.py") + " " + quoted(out.dem()) + " -o " +
+                                       quoted(out.plots()) + " >/dev/null");
               }
               for (const std::string& model : cfd_models) {
-                const fs::path c = out / "compare" / model;
+                const fs::path c = out.comparison(model);
                 for (const char* script : {"plot_compare_fields.py", "plot_profiles.py", "plot_fill_history.py",
                                            "plot_cfd_snapshots.py"}) {
-                  failures += plot(py + quoted(scripts / script) + " " + quoted(c) + " -o " + quoted(out / "plots") +
+                  failures += plot(py + quoted(scripts / script) + " " + quoted(c) + " -o " + quoted(out.plots()) +
                                          " >/dev/null");
                 }
               }
-              failures += plot(py + quoted(scripts / "plot_animation.py") + " " + quoted(out) + " -o " +
-                                     quoted(out / "plots") + " >/dev/null");
+              failures += plot(py + quoted(scripts / "plot_animation.py") + " " + quoted(out.root()) + " -o " +
+                                     quoted(out.plots()) + " >/dev/null");
               if (failures) throw std::runtime_error(fmt::format("{} plot script(s) failed; see their messages above.", failures));
             });
             nlohmann::json record{{"study", study.name}, {"jobs", jobs}};
@@ -328,14 +329,14 @@ Command add_study_command(CLI::App& app) {
                                         ? nlohmann::json{{"name", "calibrate"}, {"status", "ran"}, {"seconds", calibrate_seconds}}
                                         : nlohmann::json{{"name", "calibrate"}, {"status", "skipped, up to date"}});
             record["total_seconds"] = std::chrono::duration<double>(Clock::now() - start).count();
-            io::write_file_atomically(out / "study.json", record.dump(2) + "\n");
+            io::write_file_atomically(out.run_record(), record.dump(2) + "\n");
             stages.run("report", true, [&] {
-              if (run_script("/usr/bin/python3 " + quoted(report / "make_report.py") + " " + quoted(out) + " >/dev/null", "report") != 0) {
+              if (run_script("/usr/bin/python3 " + quoted(report / "make_report.py") + " " + quoted(out.root()) + " >/dev/null", "report") != 0) {
                 throw std::runtime_error("the report generator failed; see its message above.");
               }
             });
             fmt::print("\nStudy {} done in {:.1f} s. Report: {}\n", study.name,
-                       std::chrono::duration<double>(Clock::now() - start).count(), (out / "report" / "index.html").string());
+                       std::chrono::duration<double>(Clock::now() - start).count(), (out.report() / "index.html").string());
             return 0;
           }};
 }

@@ -3,13 +3,15 @@
 #include <cmath>
 #include <string>
 
+#include "io/study_layout.hpp"
+
 namespace diefill::compare {
 
-std::vector<ReplicateRun> dem_replicates(const Study& study, const std::filesystem::path& study_out) {
+std::vector<ReplicateRun> dem_replicates(const Study& study, const io::StudyLayout& layout) {
   std::vector<ReplicateRun> runs;
   for (int k = 1; k < study.dem.replicates; ++k) {
     const unsigned seed = study.dem.seed + static_cast<unsigned>(k);  // wraps past 2^32 - 1, as seeds may
-    runs.push_back({seed, study_out / "dem-replicates" / ("seed-" + std::to_string(seed))});
+    runs.push_back({seed, layout.dem_replicate(seed)});
   }
   return runs;
 }

@@ -11,16 +11,17 @@
 
 #include "compare/metrics.hpp"
 #include "geometry/study.hpp"
+#include "io/study_layout.hpp"
 
 namespace diefill::compare {
 
 struct ReplicateRun {
   unsigned seed = 0;
-  std::filesystem::path dir;  // out/STUDY/dem-replicates/seed-K
+  std::filesystem::path dir;  // StudyLayout::dem_replicate(K)
 };
 
 // The runs after the study's own (none for dem.replicates = 1).
-std::vector<ReplicateRun> dem_replicates(const Study& study, const std::filesystem::path& study_out);
+std::vector<ReplicateRun> dem_replicates(const Study& study, const io::StudyLayout& layout);
 
 // The study as a replicate runs it: the same in all but its seed.
 Study with_seed(const Study& study, unsigned seed);

@@ -12,6 +12,7 @@
 #include "compare/writers.hpp"
 #include "geometry/study_file.hpp"
 #include "io/output_folder.hpp"
+#include "io/study_layout.hpp"
 
 namespace diefill::compare {
 
@@ -47,10 +48,10 @@ std::optional<cfd::CaseInfo> case_info_if_written(const std::filesystem::path& c
 }  // namespace
 
 CompareSummary run_compare(const Study& study, CompareOptions o) {
-  const std::filesystem::path out = o.study_dir.empty() ? default_output_dir(study) : o.study_dir;
-  if (o.dem_dir.empty()) o.dem_dir = out / "dem";
-  if (o.cfd_case.empty()) o.cfd_case = out / "cfd" / o.model;
-  if (o.out_dir.empty()) o.out_dir = out / "compare" / o.model;
+  const io::StudyLayout out(o.study_dir.empty() ? default_output_dir(study) : o.study_dir);
+  if (o.dem_dir.empty()) o.dem_dir = out.dem();
+  if (o.cfd_case.empty()) o.cfd_case = out.cfd_case(o.model);
+  if (o.out_dir.empty()) o.out_dir = out.comparison(o.model);
 
   const CfdPhases phases = phases_of(study, o.model);
   // At a time T: the CFD's written time nearest T, and the DEM frame nearest

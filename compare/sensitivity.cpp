@@ -22,9 +22,4 @@ std::vector<SensitivityVariant> sensitivity_variants(const Study& study) {
           {"half-time-step", step, short_step}};
 }
 
-std::filesystem::path sensitivity_dir(const std::filesystem::path& study_out, const std::string& model,
-                                      const std::string& variant) {
-  return study_out / "sensitivity" / model / variant;
-}
-
 }  // namespace diefill::compare

@@ -22,8 +22,4 @@ struct SensitivityVariant {
 // fixed at the study's own), so a metric moves with the CFD, not with the measure.
 std::vector<SensitivityVariant> sensitivity_variants(const Study& study);
 
-// out/STUDY/sensitivity/MODEL/VARIANT: the variant's case/ and compare/.
-std::filesystem::path sensitivity_dir(const std::filesystem::path& study_out, const std::string& model,
-                                      const std::string& variant);
-
 }  // namespace diefill::compare

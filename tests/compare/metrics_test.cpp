@@ -218,7 +218,7 @@ TEST(Metrics, ReplicatesGiveEachDemMetricItsMeanAndSampleSpread) {
   Study study;
   study.dem.seed = 7;
   study.dem.replicates = 3;
-  const auto runs = dem_replicates(study, "out/s");
+  const auto runs = dem_replicates(study, io::StudyLayout("out/s"));
   ASSERT_EQ(runs.size(), 2u);
   EXPECT_EQ(runs[1].seed, 9u);
   EXPECT_EQ(runs[1].dir, std::filesystem::path("out/s/dem-replicates/seed-9"));
