@@ -46,6 +46,7 @@ ModelSetup interfoam_setup(const Study& s) {
   m.max_delta_t = std::min(0.01, s.cfd.write_interval);
   m.powder_density = rho;
   m.start_solid_fraction = s.cfd.interfoam_bulk_packing();  // alpha = 1 is powder at its bulk packing
+  m.solid_fraction_per_unit = s.cfd.interfoam_bulk_packing();
   return m;
 }
 
@@ -65,6 +66,7 @@ ModelSetup kinetic_setup(const Study& s) {
   closures.add_template_variables(m.variables);
   m.default_values = {"volScalarFieldValue alpha.particles 0", "volScalarFieldValue alpha.air 1"};
   m.start_solid_fraction = alpha_start;
+  m.packed_field_value = s.cfd.kinetic_alpha_max();  // alpha.particles is the solid fraction
   m.start_values = {{"alpha.particles", alpha_start, 0.0}, {"alpha.air", 1.0 - alpha_start, 1.0}};
   m.end_time = s.cfd.end_time;
   m.write_interval = s.cfd.write_interval;
@@ -93,30 +95,36 @@ ModelSetup mixing_setup(const Study& s) {
   return m;
 }
 
+std::vector<UsedConstant> interfoam_constants(const Study& study) {
+  const CfdSettings& c = study.cfd;
+  std::vector<UsedConstant> used{{"bulk_packing", &c.bulk_packing, c.interfoam_bulk_packing()}};
+  if (c.rheology == "herschel_bulkley") used.push_back({"yield_stress", &c.yield_stress, c.herschel_bulkley_yield_stress()});
+  return used;
+}
+
+std::vector<UsedConstant> kinetic_constants(const Study& study) {
+  const CfdSettings& c = study.cfd;
+  return {{"alpha_max", &c.alpha_max, c.kinetic_alpha_max()},
+          {"friction_angle", &c.friction_angle, c.kinetic_friction_angle()}};
+}
+
+std::vector<UsedConstant> no_constants(const Study&) { return {}; }
+
 }  // namespace
 
 std::vector<UsedConstant> used_constants(const Study& study, const std::string& model) {
-  const CfdSettings& c = study.cfd;
-  if (model == "interfoam") {
-    std::vector<UsedConstant> used{{"bulk_packing", &c.bulk_packing, c.interfoam_bulk_packing()}};
-    if (c.rheology == "herschel_bulkley") used.push_back({"yield_stress", &c.yield_stress, c.herschel_bulkley_yield_stress()});
-    return used;
-  }
-  if (model == "kinetic") {
-    return {{"alpha_max", &c.alpha_max, c.kinetic_alpha_max()},
-            {"friction_angle", &c.friction_angle, c.kinetic_friction_angle()}};
-  }
-  return {};
+  return find_model(model).constants(study);
 }
 
 const std::vector<Model>& models() {
   static const std::vector<Model> table{
       {"interfoam", "interFoam", "alpha.powder", "U", "the powder as a heavy fluid falling through air (VOF)",
-       interfoam_setup},
+       interfoam_setup, interfoam_constants},
       {"kinetic", "twoPhaseEulerFoam", "alpha.particles", "U.particles",
-       "Euler-Euler gas and particles, kinetic theory of granular flow with frictional stress", kinetic_setup},
+       "Euler-Euler gas and particles, kinetic theory of granular flow with frictional stress", kinetic_setup,
+       kinetic_constants},
       {"mixing", "twoLiquidMixingFoam", "alpha.heavygas", "U", "a heavy gas mixing with air (the thesis's example 1)",
-       mixing_setup},
+       mixing_setup, no_constants},
   };
   return table;
 }

@@ -36,18 +36,13 @@ struct ModelSetup {
   // particles' solid area at this fraction (start_fill.hpp), so both methods
   // fill the die with the same mass.
   double start_solid_fraction = 0.0;
+  // The powder field's value in powder packed at rest (kinetic: alphaMax; 1 where
+  // the field is a share of packed powder), and the solid fraction one unit of
+  // the field stands for (interfoam: the bulk packing; kinetic: 1, the field is
+  // the solid fraction): what compare needs to read the field as the DEM's measure.
+  double packed_field_value = 1.0;
+  double solid_fraction_per_unit = 1.0;
 };
-
-struct Model {
-  std::string name;          // the study's keyword (cfd.models, --model)
-  std::string solver;        // the OpenFOAM application
-  std::string powder_field;  // the volume fraction field of the powder's phase
-  std::string powder_velocity;  // the powder phase's velocity field
-  std::string summary;
-  ModelSetup (*setup)(const Study& study);
-};
-
-const std::vector<Model>& models();
 
 // A material constant a model takes: its name (the key cfd.NAME), the study's
 // setting (its value unset when neither the study nor a calibration gave one)
@@ -57,7 +52,21 @@ struct UsedConstant {
   const ModelConstant* setting = nullptr;
   double value = 0.0;
 };
-// The constants of `model` (none for mixing), pointing into `study`.
+
+struct Model {
+  std::string name;          // the study's keyword (cfd.models, --model)
+  std::string solver;        // the OpenFOAM application
+  std::string powder_field;  // the volume fraction field of the powder's phase
+  std::string powder_velocity;  // the powder phase's velocity field
+  std::string summary;
+  ModelSetup (*setup)(const Study& study);
+  // The material constants the model takes (none for mixing).
+  std::vector<UsedConstant> (*constants)(const Study& study);
+};
+
+const std::vector<Model>& models();
+
+// The constants of `model` (Model::constants), pointing into `study`.
 std::vector<UsedConstant> used_constants(const Study& study, const std::string& model);
 // Throws std::invalid_argument listing the known models when `name` is none.
 const Model& find_model(const std::string& name);

@@ -30,6 +30,7 @@ struct CfdPhases {
   // case (constant/turbulenceProperties.<phase>, cfd::read_kinetic_closures)
   // when its powder phase is RAS kineticTheory; else the model has none.
   std::optional<cfd::KineticClosures> kinetic;
+  double solid_fraction_per_unit = 1.0;  // solid fraction per unit of the field (interfoam: the bulk packing)
 };
 
 // The particles' pressure of a kinetic-theory case in each CFD cell, Pa, from

@@ -24,8 +24,8 @@ CfdPhases phases_of(const Study& study, const std::string& model_name) {
   CfdPhases phases;
   phases.powder_field = model.powder_field;
   phases.powder_density = setup.powder_density;
-  // In the kinetic model the powder fraction packs to alpha_max, not 1.
-  phases.packed_fraction = model_name == "kinetic" ? study.cfd.kinetic_alpha_max() : 1.0;
+  phases.packed_fraction = setup.packed_field_value;
+  phases.solid_fraction_per_unit = setup.solid_fraction_per_unit;
   return phases;
 }
 

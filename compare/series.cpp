@@ -105,7 +105,7 @@ void write_series(const fs::path& path, const Study& study, const fs::path& dem_
       velocity_all.push_back(in ? my[c] : NAN);
     }
     // Region solid fraction by CFD: the powder's volume fraction times its packing.
-    const double packing = phases.powder_field == "alpha.powder" ? study.cfd.interfoam_bulk_packing() : 1.0;
+    const double packing = phases.solid_fraction_per_unit;
     for (size_t r = 0; r < regions; ++r) {
       double sum = 0.0, weight = 0.0;
       for (size_t c = 0; c < cells; ++c) {
