@@ -145,10 +145,30 @@ inline ContactForce<dim, Vec> evaluate_hertz_mindlin(const ContactLaw& law, cons
 template <int dim, typename Vec>
 inline ContactForce<dim, Vec> evaluate_linear(const ContactLaw& law, const ContactState<dim, Vec>& s);
 
+// The contact force on particle i under the law `model`, chosen at compile time
+// (the vectorized force loop, pair_lanes.hpp): a ContactModel without a case
+// here does not compile.
+template <ContactModel model, int dim, typename Vec>
+inline ContactForce<dim, Vec> evaluate_as(const ContactLaw& law, const ContactState<dim, Vec>& s) {
+  if constexpr (model == ContactModel::linear) {
+    return evaluate_linear(law, s);
+  } else if constexpr (model == ContactModel::hertz_mindlin) {
+    return evaluate_hertz_mindlin(law, s);
+  } else {
+    static_assert(model == ContactModel::linear, "evaluate_as: a contact model without its force");
+  }
+}
+
 // The contact force on particle i. Pure: same state, same force.
 template <int dim, typename Vec>
 inline ContactForce<dim, Vec> evaluate(const ContactLaw& law, const ContactState<dim, Vec>& s) {
-  return law.model == ContactModel::hertz_mindlin ? evaluate_hertz_mindlin(law, s) : evaluate_linear(law, s);
+  switch (law.model) {  // no default: a new ContactModel does not compile until it is evaluated here
+    case ContactModel::linear:
+      return evaluate_linear(law, s);
+    case ContactModel::hertz_mindlin:
+      return evaluate_hertz_mindlin(law, s);
+  }
+  __builtin_unreachable();
 }
 
 // PFC's linear law: spring and dashpot along the normal, an incremental shear

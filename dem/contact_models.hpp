@@ -66,7 +66,6 @@ struct ContactLaws {
 
 struct ContactModelEntry {
   ContactModel model;
-  std::string_view keyword;
   // Springs and friction of both laws, from the powder's keys (no dashpots).
   ContactLaws (*laws)(const Powder&);
   // zeta of the contact dashpots that gives the restitution e.
@@ -74,7 +73,7 @@ struct ContactModelEntry {
 };
 
 inline constexpr std::array contact_models{
-    ContactModelEntry{ContactModel::linear, "linear",
+    ContactModelEntry{ContactModel::linear,
                       [](const Powder& p) {
                         ContactLaws laws;
                         laws.particle.normal.kn = p.kn;
@@ -84,7 +83,7 @@ inline constexpr std::array contact_models{
                         return laws;
                       },
                       damping_ratio_from_restitution},
-    ContactModelEntry{ContactModel::hertz_mindlin, "hertz_mindlin",
+    ContactModelEntry{ContactModel::hertz_mindlin,
                       [](const Powder& p) {
                         ContactLaws laws;
                         laws.particle_material = {p.youngs_modulus, p.poisson_ratio};
@@ -99,16 +98,21 @@ inline constexpr std::array contact_models{
                       hertz_mindlin_damping_ratio},
 };
 
+// Rows in the enum's order, one for each value: checked when this compiles.
+static_assert(contact_models[0].model == ContactModel::linear && contact_models[1].model == ContactModel::hertz_mindlin);
+
 inline const ContactModelEntry& contact_model(ContactModel model) {
-  for (const auto& entry : contact_models) {
-    if (entry.model == model) return entry;
+  switch (model) {  // no default: a new ContactModel does not compile until it has a row
+    case ContactModel::linear:
+      return contact_models[0];
+    case ContactModel::hertz_mindlin:
+      return contact_models[1];
   }
-  return contact_models.front();  // unreachable: every enum value has a row
+  __builtin_unreachable();
 }
 
 struct DampingModelEntry {
   DampingModel model;
-  std::string_view keyword;
   // The restitution the contact dashpots are set for (1: no dashpot).
   double (*dashpot_restitution)(const Damping&);
   // alpha of PFC local damping on every particle (0: none).
@@ -123,17 +127,22 @@ struct DampingModelEntry {
 };
 
 inline constexpr std::array damping_models{
-    DampingModelEntry{DampingModel::local, "local", [](const Damping&) { return 1.0; },
+    DampingModelEntry{DampingModel::local, [](const Damping&) { return 1.0; },
                       [](const Damping& d) { return d.coefficient; }},
-    DampingModelEntry{DampingModel::viscous, "viscous", [](const Damping& d) { return d.restitution; },
+    DampingModelEntry{DampingModel::viscous, [](const Damping& d) { return d.restitution; },
                       [](const Damping&) { return 0.0; }},
 };
 
+static_assert(damping_models[0].model == DampingModel::local && damping_models[1].model == DampingModel::viscous);
+
 inline const DampingModelEntry& damping_model(DampingModel model) {
-  for (const auto& entry : damping_models) {
-    if (entry.model == model) return entry;
+  switch (model) {  // no default: a new DampingModel does not compile until it has a row
+    case DampingModel::local:
+      return damping_models[0];
+    case DampingModel::viscous:
+      return damping_models[1];
   }
-  return damping_models.front();  // unreachable: every enum value has a row
+  __builtin_unreachable();
 }
 
 }  // namespace diefill::dem

@@ -132,9 +132,9 @@ struct LaneVec {
 #define DIEFILL_LANE_KERNEL [[gnu::flatten, gnu::target_clones("avx2", "default")]]
 #endif
 
-// Lanes [0, count) through the law (Hertz-Mindlin or linear, chosen at compile
-// time so that the loop has no branch on it).
-template <int dim, bool hertz>
+// Lanes [0, count) through the law `model` (chosen at compile time so that the
+// loop has no branch on it).
+template <int dim, ContactModel model>
 DIEFILL_LANE_KERNEL void evaluate_lanes(PairLanes<dim>& lanes, std::size_t count, const ContactLaw& particle_law,
                                      double dt) {
   using V = LaneVec<dim>;
@@ -185,10 +185,10 @@ DIEFILL_LANE_KERNEL void evaluate_lanes(PairLanes<dim>& lanes, std::size_t count
     // sqrt(m*) here rather than from a table per list entry: the table was 8
     // bytes more per entry to stream through the cache every step.
     s.root_effective_mass = std::sqrt(1.0 / lanes.inverse_mass_sum[m]);
-    s.effective_radius = hertz ? ri * rj / reach : 0.0;
+    s.effective_radius = model == ContactModel::hertz_mindlin ? ri * rj / reach : 0.0;
     s.dt = dt;
     s.shear_force = get(lanes.shear, m);
-    const ContactForce<dim, V> out = hertz ? evaluate_hertz_mindlin(law, s) : evaluate_linear(law, s);
+    const ContactForce<dim, V> out = evaluate_as<model>(law, s);
     const Spin turn = moment(n, out.shear_force);  // the torques are b_i and b_j times it
     const V f = out.shear_force - out.normal_force * n;
     lanes.normal_force[m] = touching ? out.normal_force : open_contact;

@@ -462,7 +462,6 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
   PairSums* sums = pair_sums_.data();
   const std::int32_t* cross_pairs = cross_pairs_.data();
   const double period_z = settings_.period_z;
-  const bool hertz = settings_.particle_law.model == ContactModel::hertz_mindlin;
 
   Lanes lanes;
   std::size_t entry[chunk];  // the list entry of each lane
@@ -482,10 +481,13 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
     lanes.inverse_mass_sum[m] = inverse_mass[i] + inverse_mass[j];
   };
   const auto run_law = [&](std::size_t count) {
-    if (hertz) {
-      evaluate_lanes<dim, true>(lanes, count, settings_.particle_law, dt_);
-    } else {
-      evaluate_lanes<dim, false>(lanes, count, settings_.particle_law, dt_);
+    switch (settings_.particle_law.model) {  // no default: each law its own loop
+      case ContactModel::linear:
+        evaluate_lanes<dim, ContactModel::linear>(lanes, count, settings_.particle_law, dt_);
+        break;
+      case ContactModel::hertz_mindlin:
+        evaluate_lanes<dim, ContactModel::hertz_mindlin>(lanes, count, settings_.particle_law, dt_);
+        break;
     }
   };
   // The entry's new history; false if its bodies are apart.

@@ -50,6 +50,31 @@ enum class DampingModel {
   viscous,  // normal dashpot set from a coefficient of restitution
 };
 
+// Each model's keyword in a study file (powder.contact_model, powder.damping.model),
+// and every value once: a new value does not compile until keyword() names it.
+inline constexpr std::array all_contact_models{ContactModel::linear, ContactModel::hertz_mindlin};
+inline constexpr std::array all_damping_models{DampingModel::local, DampingModel::viscous};
+
+constexpr std::string_view keyword(ContactModel model) {
+  switch (model) {
+    case ContactModel::linear:
+      return "linear";
+    case ContactModel::hertz_mindlin:
+      return "hertz_mindlin";
+  }
+  __builtin_unreachable();
+}
+
+constexpr std::string_view keyword(DampingModel model) {
+  switch (model) {
+    case DampingModel::local:
+      return "local";
+    case DampingModel::viscous:
+      return "viscous";
+  }
+  __builtin_unreachable();
+}
+
 struct Damping {
   DampingModel model = DampingModel::local;
   double coefficient = 0.7;  // local damping alpha

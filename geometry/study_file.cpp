@@ -480,19 +480,50 @@ FillMetrics read_metrics(Section s, const Die& die) {
   return m;
 }
 
+// Each contact law's own keys in [powder]: a key of another law is refused.
+std::vector<std::string> contact_model_keys(ContactModel model) {
+  switch (model) {  // no default: a new ContactModel does not compile until its keys are named
+    case ContactModel::linear:
+      return {"kn", "ks", "kn_wall", "ks_wall"};
+    case ContactModel::hertz_mindlin:
+      return {"youngs_modulus", "poisson_ratio", "wall_youngs_modulus", "wall_poisson_ratio"};
+  }
+  __builtin_unreachable();
+}
+
+// The keywords of every value of a model enum, and the value a keyword names
+// (one a Section::choice has accepted from those keywords).
+template <typename Model, std::size_t n>
+std::vector<std::string> keywords(const std::array<Model, n>& all) {
+  std::vector<std::string> words;
+  for (const Model m : all) words.emplace_back(keyword(m));
+  return words;
+}
+
+template <typename Model, std::size_t n>
+Model model_named(const std::string& word, const std::array<Model, n>& all) {
+  for (const Model m : all) {
+    if (keyword(m) == word) return m;
+  }
+  throw std::logic_error("no model has the keyword " + word);  // choice() accepted only the keywords
+}
+
 Damping read_damping(Section s, ContactModel law) {
   Damping d;
-  d.model = s.choice("model", "local", {"local", "viscous"}) == "local" ? DampingModel::local : DampingModel::viscous;
+  d.model = model_named(s.choice("model", "local", keywords(all_damping_models)), all_damping_models);
   d.coefficient = s.number("coefficient", 0.7, [](double v) { return v >= 0.0 && v < 1.0; },
                            "a local damping coefficient in [0, 1) (PFC's default is 0.7)");
-  if (law == ContactModel::linear) {
-    // Below e^-2 a linear dashpot that never pulls would have to be overdamped.
-    d.restitution = s.number("restitution", 0.5, [](double v) { return v >= 0.14 && v <= 1.0; },
-                             "a coefficient of restitution in [0.14, 1] (lower needs an overdamped dashpot)");
-  } else {
-    // The Hertz-Mindlin dashpot (damping ratio sqrt(5/6) |beta| < 0.92) stays underdamped for any e > 0.
-    d.restitution = s.number("restitution", 0.5, [](double v) { return v > 0.0 && v <= 1.0; },
-                             "a coefficient of restitution in (0, 1] with contact_model = \"hertz_mindlin\"");
+  switch (law) {
+    case ContactModel::linear:
+      // Below e^-2 a linear dashpot that never pulls would have to be overdamped.
+      d.restitution = s.number("restitution", 0.5, [](double v) { return v >= 0.14 && v <= 1.0; },
+                               "a coefficient of restitution in [0.14, 1] (lower needs an overdamped dashpot)");
+      break;
+    case ContactModel::hertz_mindlin:
+      // The Hertz-Mindlin dashpot (damping ratio sqrt(5/6) |beta| < 0.92) stays underdamped for any e > 0.
+      d.restitution = s.number("restitution", 0.5, [](double v) { return v > 0.0 && v <= 1.0; },
+                               "a coefficient of restitution in (0, 1] with contact_model = \"hertz_mindlin\"");
+      break;
   }
   s.finish();
   return d;
@@ -550,35 +581,40 @@ Powder read_powder(Section s, const Die& die) {
     s.fail("radius_min", fmt::format("is larger than radius_max = {}; radius_min must be <= radius_max.", p.radius_max));
   }
   // The contact law and its own keys; a key of the other law is an error, not ignored.
-  const std::string law = s.choice("contact_model", "linear", {"linear", "hertz_mindlin"});
-  p.contact_model = law == "linear" ? ContactModel::linear : ContactModel::hertz_mindlin;
-  const std::vector<std::string> linear_keys{"kn", "ks", "kn_wall", "ks_wall"};
-  const std::vector<std::string> hertz_keys{"youngs_modulus", "poisson_ratio", "wall_youngs_modulus",
-                                            "wall_poisson_ratio"};
-  const bool hertz = p.contact_model == ContactModel::hertz_mindlin;
+  const std::string law = s.choice("contact_model", "linear", keywords(all_contact_models));
+  p.contact_model = model_named(law, all_contact_models);
   const bool law_given = s.table().get("contact_model") != nullptr;
-  for (const std::string& key : hertz ? linear_keys : hertz_keys) {
-    if (s.has(key)) {
-      s.fail(key, fmt::format("applies only to contact_model = \"{}\", and this powder has contact_model = \"{}\"{}: "
-                              "remove the key or change contact_model.",
-                              hertz ? "linear" : "hertz_mindlin", law, law_given ? "" : " (the default)"));
+  for (const ContactModel other : all_contact_models) {
+    if (other == p.contact_model) continue;
+    for (const std::string& key : contact_model_keys(other)) {
+      if (s.has(key)) {
+        s.fail(key, fmt::format("applies only to contact_model = \"{}\", and this powder has contact_model = \"{}\"{}: "
+                                "remove the key or change contact_model.",
+                                keyword(other), law, law_given ? "" : " (the default)"));
+      }
     }
   }
-  if (hertz) {
-    const auto poisson = [](double v) { return v > -1.0 && v < 0.5; };
-    p.youngs_modulus = s.number("youngs_modulus", std::nullopt, positive,
-                                "the particles' Young's modulus > 0 in Pa, required with contact_model = \"hertz_mindlin\"");
-    p.poisson_ratio = s.number("poisson_ratio", std::nullopt, poisson,
-                               "the particles' Poisson ratio in (-1, 0.5), required with contact_model = \"hertz_mindlin\"");
-    p.wall_youngs_modulus = s.number("wall_youngs_modulus", p.youngs_modulus, positive,
-                                     "the walls' Young's modulus > 0 in Pa");
-    p.wall_poisson_ratio = s.number("wall_poisson_ratio", p.poisson_ratio, poisson,
-                                    "the walls' Poisson ratio in (-1, 0.5)");
-  } else {
-    p.kn = s.number("kn", 1e8, positive, "a normal stiffness > 0 in N/m");
-    p.ks = s.number("ks", 1e8, positive, "a shear stiffness > 0 in N/m");
-    p.kn_wall = s.number("kn_wall", p.kn, positive, "a normal stiffness > 0 in N/m");
-    p.ks_wall = s.number("ks_wall", p.ks, positive, "a shear stiffness > 0 in N/m");
+  switch (p.contact_model) {  // each law reads its own keys
+    case ContactModel::hertz_mindlin: {
+      const auto poisson = [](double v) { return v > -1.0 && v < 0.5; };
+      p.youngs_modulus =
+          s.number("youngs_modulus", std::nullopt, positive,
+                   "the particles' Young's modulus > 0 in Pa, required with contact_model = \"hertz_mindlin\"");
+      p.poisson_ratio =
+          s.number("poisson_ratio", std::nullopt, poisson,
+                   "the particles' Poisson ratio in (-1, 0.5), required with contact_model = \"hertz_mindlin\"");
+      p.wall_youngs_modulus =
+          s.number("wall_youngs_modulus", p.youngs_modulus, positive, "the walls' Young's modulus > 0 in Pa");
+      p.wall_poisson_ratio =
+          s.number("wall_poisson_ratio", p.poisson_ratio, poisson, "the walls' Poisson ratio in (-1, 0.5)");
+      break;
+    }
+    case ContactModel::linear:
+      p.kn = s.number("kn", 1e8, positive, "a normal stiffness > 0 in N/m");
+      p.ks = s.number("ks", 1e8, positive, "a shear stiffness > 0 in N/m");
+      p.kn_wall = s.number("kn_wall", p.kn, positive, "a normal stiffness > 0 in N/m");
+      p.ks_wall = s.number("ks_wall", p.ks, positive, "a shear stiffness > 0 in N/m");
+      break;
   }
   p.friction = s.number("friction", 0.1, non_negative, "a friction coefficient >= 0");
   p.wall_friction = s.number("wall_friction", 0.3, non_negative, "a friction coefficient >= 0");
@@ -1190,23 +1226,25 @@ std::string to_toml(const Study& s) {
   if (p.fill.packing) fill.insert("packing", *p.fill.packing);
   toml::table powder{{"density", p.density}, {"radius_min", p.radius_min}, {"radius_max", p.radius_max},
                      {"friction", p.friction}, {"wall_friction", p.wall_friction},
-                     {"damping", toml::table{{"model", p.damping.model == DampingModel::local ? "local" : "viscous"},
+                     {"damping", toml::table{{"model", std::string(keyword(p.damping.model))},
                                              {"coefficient", p.damping.coefficient},
                                              {"restitution", p.damping.restitution}}},
                      {"fill", fill}};
   // Only the chosen contact law's keys: the other law's are refused on load.
-  if (p.contact_model == ContactModel::hertz_mindlin) {
-    powder.insert("contact_model", "hertz_mindlin");
-    powder.insert("youngs_modulus", p.youngs_modulus);
-    powder.insert("poisson_ratio", p.poisson_ratio);
-    powder.insert("wall_youngs_modulus", p.wall_youngs_modulus);
-    powder.insert("wall_poisson_ratio", p.wall_poisson_ratio);
-  } else {
-    powder.insert("contact_model", "linear");
-    powder.insert("kn", p.kn);
-    powder.insert("ks", p.ks);
-    powder.insert("kn_wall", p.kn_wall);
-    powder.insert("ks_wall", p.ks_wall);
+  powder.insert("contact_model", std::string(keyword(p.contact_model)));
+  switch (p.contact_model) {
+    case ContactModel::hertz_mindlin:
+      powder.insert("youngs_modulus", p.youngs_modulus);
+      powder.insert("poisson_ratio", p.poisson_ratio);
+      powder.insert("wall_youngs_modulus", p.wall_youngs_modulus);
+      powder.insert("wall_poisson_ratio", p.wall_poisson_ratio);
+      break;
+    case ContactModel::linear:
+      powder.insert("kn", p.kn);
+      powder.insert("ks", p.ks);
+      powder.insert("kn_wall", p.kn_wall);
+      powder.insert("ks_wall", p.ks_wall);
+      break;
   }
   root.insert("powder", powder);
 

@@ -59,11 +59,11 @@ TEST(ContactLaw, DashpotAddsDampingAndNeverPulls) {
 
 TEST(ContactModels, TableMapsEveryDampingKeyword) {
   Damping local{DampingModel::local, 0.7, 0.5};
-  EXPECT_EQ(damping_model(DampingModel::local).keyword, "local");
+  EXPECT_EQ(keyword(DampingModel::local), "local");
   EXPECT_EQ(damping_model(DampingModel::local).local_damping(local), 0.7);
   EXPECT_EQ(damping_model(DampingModel::local).contact_damping_ratio(local), 0.0);
   Damping viscous{DampingModel::viscous, 0.7, 0.5};
-  EXPECT_EQ(damping_model(DampingModel::viscous).keyword, "viscous");
+  EXPECT_EQ(keyword(DampingModel::viscous), "viscous");
   EXPECT_EQ(damping_model(DampingModel::viscous).local_damping(viscous), 0.0);
   // The chosen zeta gives back e = 0.5 in the zero-force convention; it lies
   // above the textbook zero-overlap zeta 0.2154 (the peers' README), which

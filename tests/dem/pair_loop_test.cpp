@@ -166,9 +166,9 @@ void expect_lanes_match_the_law(const ContactLaw& law, double velocity_scale, do
   ASSERT_LT(apart, 56);
   ASSERT_GT(slipping, 2);
   if (law.model == ContactModel::hertz_mindlin) {
-    evaluate_lanes<3, true>(lanes, count, law, 1e-6);
+    evaluate_lanes<3, ContactModel::hertz_mindlin>(lanes, count, law, 1e-6);
   } else {
-    evaluate_lanes<3, false>(lanes, count, law, 1e-6);
+    evaluate_lanes<3, ContactModel::linear>(lanes, count, law, 1e-6);
   }
   // The same formulas in another order of a few operations: round-off only.
   const auto near = [](const Vec3& a, const Vec3& b, double scale) { return (a - b).norm() <= 1e-12 * scale; };
