@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "geometry/study_file.hpp"
+#include "pipeline/stages.hpp"
 
 namespace diefill::cli {
 
@@ -33,10 +34,8 @@ struct StudyOptions {
 CLI::Validator whole_count(int most);
 CLI::Validator positive_number();
 
-// A run stopped by SIGINT or SIGTERM: main prints it and exits 130 (a shell's code for SIGINT).
-struct Interrupted : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+// A run stopped by SIGINT or SIGTERM: main prints it and exits 130.
+using pipeline::Interrupted;
 
 // `word` as a POSIX shell reads it back: as it is when it holds only
 // [A-Za-z0-9_./=:,+@%-], else in single quotes (a quote in it as '\'').

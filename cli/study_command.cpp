@@ -20,7 +20,7 @@
 #include "calibrate/calibration.hpp"
 #include "cfd_cases/runner.hpp"
 #include "cli/commands.hpp"
-#include "cli/study_stages.hpp"
+#include "pipeline/stages.hpp"
 #include "dem/generation.hpp"
 #include "compare/replicates.hpp"
 #include "compare/run.hpp"
@@ -36,6 +36,8 @@ namespace diefill::cli {
 namespace {
 
 namespace fs = std::filesystem;
+using pipeline::StageMarks;
+using pipeline::StageRunner;
 
 struct StudyCommandOptions {
   StudyOptions study;

@@ -1,4 +1,4 @@
-#include "cli/study_stages.hpp"
+#include "pipeline/stages.hpp"
 
 #include <fmt/format.h>
 
@@ -8,10 +8,9 @@
 #include <sstream>
 #include <thread>
 
-#include "cli/commands.hpp"
 #include "io/atomic_write.hpp"
 
-namespace diefill::cli {
+namespace diefill::pipeline {
 
 namespace fs = std::filesystem;
 
@@ -139,4 +138,4 @@ nlohmann::json StageRunner::records(const std::vector<std::string>& order) const
   return list;
 }
 
-}  // namespace diefill::cli
+}  // namespace diefill::pipeline

@@ -10,11 +10,18 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <semaphore>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
 
-namespace diefill::cli {
+namespace diefill::pipeline {
+
+// A run stopped by SIGINT or SIGTERM: the command prints it and exits 130 (a
+// shell's code for SIGINT). A stage that throws it was interrupted, not failed.
+struct Interrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 // Marks a stage done for one version of the study (FOLDER/NAME.done holds the
 // version's fingerprint); a later run with the same study and nothing upstream
@@ -70,4 +77,4 @@ class StageRunner {
   std::vector<std::thread> threads_;
 };
 
-}  // namespace diefill::cli
+}  // namespace diefill::pipeline
