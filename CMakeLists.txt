@@ -60,3 +60,26 @@ if(DIEFILL_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
 endif()
+
+# Installed like a Debian tool: PREFIX/bin/diefill, and under PREFIX/share/diefill
+# the plot scripts and report generator it runs (cli/data_dir.cpp) and the studies.
+include(GNUInstallDirs)
+install(TARGETS diefill RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY scripts/ DESTINATION ${CMAKE_INSTALL_DATADIR}/diefill/scripts
+        FILES_MATCHING PATTERN "*.py")
+install(DIRECTORY report/ DESTINATION ${CMAKE_INSTALL_DATADIR}/diefill/report
+        FILES_MATCHING PATTERN "*.py" PATTERN "*.html")
+install(DIRECTORY studies/ DESTINATION ${CMAKE_INSTALL_DATADIR}/diefill/studies)
+install(FILES README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+# `cpack -G DEB` in the build folder: a .deb whose library dependencies
+# dpkg-shlibdeps finds; the plots need Debian's Python packages, the CFD OpenFOAM.
+set(CPACK_PACKAGE_NAME diefill)
+set(CPACK_PACKAGE_CONTACT "DieFill developers <diefill@localhost>")
+set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
+set(CPACK_DEBIAN_PACKAGE_DEPENDS "python3-matplotlib, python3-h5py, python3-numpy")
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "openfoam, openmpi-bin")
+set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
+set(CPACK_DEBIAN_PACKAGE_SECTION science)
+include(CPack)

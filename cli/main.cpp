@@ -7,6 +7,7 @@
 #include <optional>
 
 #include "cli/commands.hpp"
+#include "cli/data_dir.hpp"
 
 namespace diefill::cli {
 
@@ -80,7 +81,16 @@ int main(int argc, char** argv) {
   CLI::App app{"diefill: how loose metal powder fills a die, by DEM and by CFD, side by side.\n"
                "Run 'diefill SUBCOMMAND --help' for the options of one subcommand."};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "diefill 0.1.0");
+  // The version, and where this diefill takes its plot scripts and report generator from.
+  app.set_version_flag("--version", [] {
+    std::string data;
+    try {
+      data = data_dir().string();
+    } catch (const std::exception& e) {
+      data = e.what();
+    }
+    return fmt::format("diefill {}\nplot scripts and report generator: {}", DIEFILL_VERSION, data);
+  });
   const std::vector<Command> commands{add_check_command(app), add_calibrate_command(app), add_dem_command(app), add_cfd_command(app),
                                        add_compare_command(app), add_study_command(app),
                                        add_sweep_command(app)};

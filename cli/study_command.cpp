@@ -20,6 +20,7 @@
 #include "calibrate/calibration.hpp"
 #include "cfd_cases/runner.hpp"
 #include "cli/commands.hpp"
+#include "cli/data_dir.hpp"
 #include "pipeline/stages.hpp"
 #include "dem/generation.hpp"
 #include "compare/replicates.hpp"
@@ -137,6 +138,7 @@ Command add_study_command(CLI::App& app) {
             using Clock = std::chrono::steady_clock;
             const auto start = Clock::now();
             const Study loaded = options->study.load();
+            const fs::path data = data_dir();  // the plot scripts and report generator, found before anything runs
             const io::StudyLayout out(options->out.empty() ? default_output_dir(loaded) : fs::path(options->out));
             // Held to the end: a second study into the same folder is refused while this one runs.
             const io::OutputFolder folder(out.root(), io::this_command(), holds_study_output);
@@ -157,8 +159,8 @@ Command add_study_command(CLI::App& app) {
             std::error_code ec;
             const auto built = fs::last_write_time("/proc/self/exe", ec).time_since_epoch().count();
             const int jobs = options->jobs > 0 ? options->jobs : default_jobs(options->threads, options->processors);
-            const fs::path scripts = fs::path(DIEFILL_SOURCE_DIR) / "scripts";
-            const fs::path report = fs::path(DIEFILL_SOURCE_DIR) / "report";
+            const fs::path scripts = data / "scripts";
+            const fs::path report = data / "report";
             std::vector<std::string> order{"dem"};  // study.json lists the stages in this order
 
             // What the stages share, all made before the stages start: each lives longer than the
@@ -324,7 +326,7 @@ Command add_study_command(CLI::App& app) {
                                      quoted(out.plots()) + " >/dev/null");
               if (failures) throw std::runtime_error(fmt::format("{} plot script(s) failed; see their messages above.", failures));
             });
-            nlohmann::json record{{"study", study.name}, {"jobs", jobs}};
+            nlohmann::json record{{"study", study.name}, {"jobs", jobs}, {"scripts", scripts.string()}};
             record["stages"] = stages.records(order);
             record["stages"].insert(record["stages"].begin(),
                                     calibration_ran

@@ -26,6 +26,7 @@
 #include <sstream>
 
 #include "cli/commands.hpp"
+#include "cli/data_dir.hpp"
 #include "geometry/study_file.hpp"
 #include "io/atomic_write.hpp"
 
@@ -663,7 +664,7 @@ bool collect(const Sweep& s, const SweepOptions& o) {
   fs::remove(s.dir / "fit.json", ec);
   if (!o.no_plot && done > 0) {
     std::string command =
-        "/usr/bin/python3 " + shell_quote((fs::path(DIEFILL_SOURCE_DIR) / "scripts" / "plot_sweep.py").string()) + " " +
+        "/usr/bin/python3 " + shell_quote((data_dir() / "scripts" / "plot_sweep.py").string()) + " " +
         shell_quote((s.dir / "sweep.csv").string()) + " -o " + shell_quote((s.dir / "plots").string()) +
         " --fit-json " + shell_quote((s.dir / "fit.json").string()) + " --title " + shell_quote(s.name);
     if (!o.metric.empty()) command += " --metric " + shell_quote(o.metric);
@@ -675,7 +676,7 @@ bool collect(const Sweep& s, const SweepOptions& o) {
   io::write_file_atomically(s.dir / "sweep.json", record.dump(2) + "\n");
   // The sweep's report page: the points, their metrics, the plot and the fit.
   const std::string report = "/usr/bin/python3 " +
-                             shell_quote((fs::path(DIEFILL_SOURCE_DIR) / "report" / "make_sweep_report.py").string()) +
+                             shell_quote((data_dir() / "report" / "make_sweep_report.py").string()) +
                              " " + shell_quote(s.dir.string()) + " >/dev/null";
   std::fflush(stdout);
   if (run_script(report) != 0) {

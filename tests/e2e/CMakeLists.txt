@@ -20,3 +20,7 @@ set_tests_properties(e2e.sensitivity PROPERTIES LABELS "openfoam;e2e" TIMEOUT 60
 # A study killed (SIGKILL) and interrupted (SIGINT) at random moments, then rerun, equals one never interrupted.
 add_test(NAME e2e.interrupted_study COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/interrupted_study_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
 set_tests_properties(e2e.interrupted_study PROPERTIES LABELS "openfoam;e2e" TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# cmake --install and cpack -G DEB: the installed diefill finds its scripts without the source tree.
+add_test(NAME e2e.install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(e2e.install PROPERTIES LABELS "e2e" TIMEOUT 300)
