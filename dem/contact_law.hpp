@@ -6,8 +6,8 @@
 // wall's stiffness and friction (a wall only answers distance, normal, velocity).
 //
 // The parts of a law (normal spring, normal dashpot, tangential spring with
-// Coulomb cap, rolling resistance) are listed in contact_models.hpp, the only
-// file to edit to add a model.
+// Coulomb cap) are set up from the study in contact_models.hpp; what a new law
+// touches is listed in docs/architecture.md.
 //
 // Two laws (ContactLaw::model, the study's powder.contact_model):
 //   linear         PFC's linear springs k_n, k_s;
@@ -43,14 +43,6 @@ struct NormalDashpot {
 struct CoulombShearSpring {
   double ks = 0.0;
   double friction = 0.0;  // mu
-};
-
-// Slot for rolling resistance (a resisting moment); not implemented yet, so
-// `none` is the only model and it adds nothing.
-enum class RollingModel { none };
-struct RollingResistance {
-  RollingModel model = RollingModel::none;
-  double coefficient = 0.0;
 };
 
 // Young's modulus and Poisson ratio of a particle or wall material.
@@ -105,7 +97,6 @@ struct ContactLaw {
   NormalDashpot dashpot;           // zeta; hertz_mindlin: also the tangential dashpot
   CoulombShearSpring shear;        // ks: linear only (0 with hertz_mindlin); friction: both
   HertzMindlinElasticity hertz;    // hertz_mindlin only
-  RollingResistance rolling;
 
   // The largest linear stiffness one contact adds to a translational degree
   // of freedom. 0 for hertz_mindlin, whose critical step is the particles'

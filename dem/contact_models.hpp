@@ -1,11 +1,10 @@
 #pragma once
-// The tables of contact models: the only file to edit to add one. A row of
+// The tables of contact models. A row of
 // contact_models maps the study's powder.contact_model (already parsed to
 // ContactModel) to how the powder's keys set up the particle-particle and
 // particle-wall laws and how a restitution sets their dashpots; a row of
 // damping_models maps powder.damping.model to the contact dashpots and the
-// body damping. Adding a model is one value type in contact_law.hpp and one
-// row here.
+// body damping. What else a new model touches: docs/architecture.md.
 
 #include <array>
 #include <cmath>
