@@ -30,6 +30,7 @@
 #include "geometry/study_file.hpp"
 #include "io/atomic_write.hpp"
 #include "io/output_folder.hpp"
+#include "io/stop_request.hpp"
 #include "io/study_layout.hpp"
 
 namespace diefill::cli {
@@ -151,6 +152,9 @@ Command add_study_command(CLI::App& app) {
                 loaded, calibrate::calibration_for(loaded, {options->threads, options->quiet, {}, out.root()}, &calibration_ran));
             const double calibrate_seconds = std::chrono::duration<double>(Clock::now() - calibrate_start).count();
             if (!calibration_ran) fmt::print("== calibrate: up to date, skipped\n");
+            // From here SIGINT and SIGTERM ask every stage to stop (a DEM writes its
+            // checkpoint, a CFD solver is stopped), and the study ends with exit 130.
+            const io::StopRequests stop_requests;
             const std::string resolved = to_toml(study);
             fs::create_directories(out.plots());
             io::write_file_atomically(out.resolved_study(), resolved);
@@ -250,14 +254,13 @@ Command add_study_command(CLI::App& app) {
                   stages.say(fmt::format("CFD {}: t = {} s, {:.1f} s", model, s.last_time, s.wall_seconds));
                 });
                 const bool upstream_ran = dem_ran.get() || cfd_ran;  // the DEM's failure is this chain's too
-                const std::lock_guard<std::mutex> one_at_a_time(hdf5);
                 stages.run("compare-" + model, upstream_ran, [&] {
                   compare::CompareOptions o;
                   o.model = model;
                   o.study_dir = out.root();
                   compare::run_compare(study, o);
                   stages.say(fmt::format("compare {}: {}", model, out.comparison(model).string()));
-                });
+                }, &hdf5);
               });
             }
             // Each model again at half the cell size and half the time step, against the same DEM.

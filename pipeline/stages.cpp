@@ -3,12 +3,14 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <thread>
 
 #include "io/atomic_write.hpp"
+#include "io/stop_request.hpp"
 
 namespace diefill::pipeline {
 
@@ -56,7 +58,8 @@ void StageRunner::record(const std::string& name, const std::string& status) {
   records_[name] = {{"name", name}, {"status", status}};
 }
 
-bool StageRunner::run(const std::string& name, bool upstream_ran, const std::function<void()>& body) {
+bool StageRunner::run(const std::string& name, bool upstream_ran, const std::function<void()>& body,
+                      std::mutex* exclusive) {
   if (!force_ && !upstream_ran && marks_.up_to_date(name)) {
     say(fmt::format("== {}: up to date, skipped (--force runs it)", name));
     record(name, "skipped, up to date");
@@ -67,6 +70,8 @@ bool StageRunner::run(const std::string& name, bool upstream_ran, const std::fun
     std::counting_semaphore<1024>& s;
     ~Release() { s.release(); }
   } release{free_jobs_};
+  std::unique_lock<std::mutex> alone;
+  if (exclusive) alone = std::unique_lock<std::mutex>(*exclusive);
   {
     const std::lock_guard<std::mutex> guard(mutex_);
     if (failure_) {
@@ -74,14 +79,23 @@ bool StageRunner::run(const std::string& name, bool upstream_ran, const std::fun
       throw NotStarted{};
     }
   }
+  if (const int signal = io::stop_requested()) {  // asked to stop (SIGINT, SIGTERM): no stage starts
+    const Interrupted stopped(fmt::format("stopped by {} before stage {}; run the same command again to run it and "
+                                          "those after it.", strsignal(signal), name));
+    failed(std::make_exception_ptr(stopped));
+    throw stopped;
+  }
   say("== " + name);
   marks_.started(name);
   const auto t0 = std::chrono::steady_clock::now();
+  // A failure is recorded before this stage's job is freed, so no stage waiting for it starts.
   try {
     body();
   } catch (const Interrupted&) {
+    failed(std::current_exception());
     throw;
   } catch (...) {
+    failed(std::current_exception());
     say(fmt::format("== {}: failed; the study stops once the stages running beside it end", name));
     throw;
   }

@@ -49,8 +49,11 @@ class StageRunner {
 
   // Runs `body` as stage `name` unless it is up to date and nothing upstream
   // ran (`upstream_ran`) and --force is not given. Returns whether it ran.
-  // Waits for a free job. Thread-safe.
-  bool run(const std::string& name, bool upstream_ran, const std::function<void()>& body);
+  // Waits for a free job, then for `exclusive` if given (stages that must not
+  // run beside each other: always a job first, then the mutex, so none waits
+  // for a job while holding it). Thread-safe.
+  bool run(const std::string& name, bool upstream_ran, const std::function<void()>& body,
+           std::mutex* exclusive = nullptr);
   // A stage not run, and why, for study.json.
   void record(const std::string& name, const std::string& status);
   // `task` on a thread of its own; its exception is kept for wait().

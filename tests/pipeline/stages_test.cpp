@@ -57,7 +57,8 @@ TEST(StageRunner, AStageThatFailsOrIsInterruptedIsNotMarkedAndItsOldMarkIsGone) 
   StageRunner forced(StageMarks(dir, "v1"), 1, true);
   EXPECT_THROW(forced.run("cfd", false, [] { throw Interrupted("stopped"); }), Interrupted);
   EXPECT_FALSE(marks.up_to_date("cfd"));  // removed when the stage started, not written again
-  EXPECT_THROW(forced.run("cfd", false, [] { throw std::runtime_error("solver failed"); }), std::runtime_error);
+  StageRunner again(StageMarks(dir, "v1"), 1, true);  // a runner starts nothing after a failure: a new one
+  EXPECT_THROW(again.run("cfd", false, [] { throw std::runtime_error("solver failed"); }), std::runtime_error);
   EXPECT_FALSE(marks.up_to_date("cfd"));
 }
 
@@ -73,7 +74,8 @@ TEST(StageRunner, NoStageStartsAfterAFailureAndWaitReportsIt) {
   });
   stages.start([&] {
     while (!failing) std::this_thread::yield();
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));  // cfd-a's failure recorded
+    // cfd-a's job is freed only after its failure is recorded, so with one job this
+    // stage, waiting for it, cannot start.
     stages.run("cfd-b", false, [&] { later_ran = true; });
   });
   try {
@@ -117,19 +119,26 @@ TEST(StageRunner, RunsAtMostJobsStagesAtOnce) {
   const fs::path dir = fresh("jobs");
   StageRunner stages(StageMarks(dir, "v1"), 2, false);
   std::atomic<int> running{0}, most{0};
+  std::atomic<bool> paired{false};
   for (int k = 0; k < 5; ++k) {
     stages.start([&, k] {
       stages.run("stage-" + std::to_string(k), false, [&] {
         const int now = ++running;
         for (int seen = most; now > seen && !most.compare_exchange_weak(seen, now);) {
         }
-        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        // Two jobs: a second stage starts while this one runs (waited for up to 5 s).
+        for (int wait = 0; wait < 500 && running < 2 && !paired; ++wait) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        }
+        if (running >= 2) paired = true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
         --running;
       });
     });
   }
   stages.wait();
-  EXPECT_EQ(most, 2);
+  EXPECT_LE(most, 2);
+  EXPECT_TRUE(paired);
   EXPECT_EQ(stages.records({"stage-0", "stage-1", "stage-2", "stage-3", "stage-4"}).size(), 5u);
 }
 
