@@ -17,6 +17,7 @@
 
 #include "cfd_cases/resources.hpp"
 #include "io/duration_text.hpp"
+#include "io/stop_request.hpp"
 
 namespace diefill::cfd {
 
@@ -121,6 +122,14 @@ void refuse_interrupted(const fs::path& case_dir, const std::string& tool, int s
   }
 }
 
+// A stop was asked for (SIGINT or SIGTERM while a command holds io::StopRequests):
+// throws CfdInterrupted before `tool` starts, or once it has been stopped.
+void refuse_stop_request(const CaseInfo& info, const std::string& tool) {
+  if (const int signal = io::stop_requested()) {
+    throw CfdInterrupted(fmt::format("{} in {} was stopped by {}.", tool, info.dir.string(), strsignal(signal)));
+  }
+}
+
 [[noreturn]] void fail(const fs::path& case_dir, const std::string& tool, const std::string& log_name,
                        const std::string& how, const std::string& cause_hint) {
   const fs::path log = case_dir / ("log." + log_name);
@@ -162,6 +171,8 @@ pid_t spawn(const fs::path& case_dir, const std::vector<std::string>& command, c
     if (out < 0) _exit(126);
     dup2(out, STDOUT_FILENO);
     dup2(out, STDERR_FILENO);
+    // No descriptor of diefill's (other cases' logs, HDF5 files of other threads) lives on in the solver.
+    close_range(3, ~0U, 0);
     execv("/bin/bash", argv.data());
     _exit(127);
   }
@@ -180,12 +191,13 @@ void stop(pid_t pid) {
   waitpid(pid, &status, 0);
 }
 
-// The solver's time left at its pace so far, bounded by the end time: "at most"
-// where the case stops at rest (runTimeControl), no number before its first steps.
+// The solver's time left to its end time at its pace so far; "sooner" where the
+// case stops at rest (runTimeControl); no number before its first steps.
 std::string solver_time_left(const CaseInfo& info, const SolverProgress& p, double elapsed) {
   if (p.steps < 10 || elapsed < 1.0 || !(p.time > 0.0)) return "measuring pace";
-  const std::string left = io::duration_text(std::max(0.0, info.end_time - p.time) * elapsed / p.time);
-  return info.stop_at_rest ? "at most " + left + " (sooner at rest)" : left;
+  const double seconds = std::max(0.0, info.end_time - p.time) * elapsed / p.time;
+  const std::string left = (seconds < 1.0 ? "" : "about ") + io::duration_text(seconds);
+  return info.stop_at_rest ? left + ", sooner if it comes to rest" : left;
 }
 
 // The sign of a failing run in the solver's progress, or "".
@@ -301,6 +313,12 @@ double run_solver(const CaseInfo& info, const std::vector<std::string>& command,
     }
     const SolverProgress& p = parser.progress();
     const double elapsed = seconds_since(start);
+    if (!exited && io::stop_requested()) {  // SIGTERM to diefill alone, or Ctrl-C the solver outlived
+      stop(pid);
+      if (!options.quiet && terminal && !options.on_progress) fmt::print(stderr, "\n");
+      progress = p;
+      refuse_stop_request(info, info.solver);
+    }
     if (!exited) {
       stop_cause = blow_up_cause(p, options, info.end_time);
       if (!stop_cause.empty()) {
@@ -355,6 +373,7 @@ RunSummary run_case(const CaseInfo& info, const RunOptions& options) {
   RunSummary summary;
   const Clock::time_point start = Clock::now();
   auto step = [&](const std::vector<std::string>& command, const std::string& log_name) {
+    refuse_stop_request(info, command.front());
     summary.tools.push_back({log_name, run_tool(info.dir, command, log_name)});
   };
   step({"blockMesh"}, "blockMesh");
@@ -369,6 +388,7 @@ RunSummary run_case(const CaseInfo& info, const RunOptions& options) {
   step({"postProcess", "-funcs", "(writeCellCentres writeCellVolumes)", "-time", "0"}, "postProcess");
 
   SolverProgress progress;
+  refuse_stop_request(info, info.solver);
   if (info.processors > 1) {
     step({"decomposePar", "-force"}, "decomposePar");
     const double t = run_solver(info,

@@ -4,6 +4,7 @@ add_library(diefill_io
   output_folder.cpp
   machine.cpp
   duration_text.cpp
+  stop_request.cpp
   hdf5.cpp
 )
 add_library(diefill::io ALIAS diefill_io)

@@ -3,9 +3,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -20,6 +18,7 @@
 #include "geometry/study_file.hpp"
 #include "io/atomic_write.hpp"
 #include "io/output_folder.hpp"
+#include "io/stop_request.hpp"
 
 namespace diefill::dem {
 
@@ -38,9 +37,6 @@ nlohmann::json balance_json(const Balance& b) {
           {"weight_ratio", b.weight_ratio},
           {"weight_held", b.weight_held}};
 }
-
-std::atomic<int> stop_signal{0};
-extern "C" void on_stop_signal(int signal) { stop_signal = signal; }
 
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
@@ -184,16 +180,8 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
     book.last_frame_cycle = sim.cycle();
   };
 
-  stop_signal = 0;
-  auto previous_int = std::signal(SIGINT, on_stop_signal);
-  auto previous_term = std::signal(SIGTERM, on_stop_signal);
-  struct RestoreSignals {
-    void (*i)(int), (*t)(int);
-    ~RestoreSignals() {
-      std::signal(SIGINT, i);
-      std::signal(SIGTERM, t);
-    }
-  } restore_signals{previous_int, previous_term};
+  // SIGINT or SIGTERM: a checkpoint, then the run ends as interrupted.
+  const io::StopRequests stop_requests;
 
   Progress progress(study, options.quiet);
   progress.start_at(sim.time(), sim.cycle());
@@ -224,7 +212,7 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
       save_checkpoint();
       last_checkpoint = Clock::now();
     }
-    if (stop_signal != 0) {
+    if (io::stop_requested() != 0) {
       save_checkpoint();
       summary.interrupted = true;
       break;
