@@ -28,8 +28,8 @@ std::string time_left_text(const DemEnd& end, const RunPace& pace) {
   if (end.cycles > 0) {
     left = std::min(left, double(std::max(0L, end.cycles - pace.cycle)) * pace.wall_seconds / double(cycles_done));
   }
-  const std::string text = io::duration_text(left);
-  return end.equilibrium ? "at most " + text + " (sooner at rest)" : text;
+  const std::string text = (left < 1.0 ? "" : "about ") + io::duration_text(left);
+  return end.equilibrium ? text + ", sooner if it comes to rest" : text;
 }
 
 }  // namespace diefill::dem

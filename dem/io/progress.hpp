@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <deque>
 #include <string>
 
 #include "dem/simulation.hpp"
@@ -20,11 +21,13 @@ struct RunPace {
   double wall_seconds = 0.0;            // run time since the start
 };
 
-// The time left, bounded by the run's end limits (dem.end.time, dem.end.cycles,
-// whichever comes first at the pace so far). With the equilibrium test on the
-// run may stop sooner, and the text says so ("at most"); with no limit but
-// equilibrium it says the end cannot be known. Early in a run the pace is not
-// yet measured and the text says that instead of a number.
+// The time left to the run's end limits (dem.end.time, dem.end.cycles,
+// whichever comes first at the pace since `pace`'s start: the progress line
+// takes the last half minute, so the fixed phase's long steps do not set the
+// pace of the adaptive ones after it). With the equilibrium test on the run may
+// stop sooner, and the text says so; with no limit but equilibrium it says the
+// end cannot be known. Early in a run the pace is not yet measured and the text
+// says that instead of a number.
 std::string time_left_text(const DemEnd& end, const RunPace& pace);
 
 // Prints the progress line to stderr: redrawn in place on a terminal every
@@ -39,7 +42,12 @@ class Progress {
     if (quiet_) return;
     if (!final && wall_seconds - last_print_ < (terminal_ ? 0.5 : 10.0)) return;
     last_print_ = wall_seconds;
-    const RunPace pace{start_time_, sim.time(), start_cycle_, sim.cycle(), wall_seconds};
+    // The pace over about the last half minute (a sample older than that is dropped
+    // once a younger one also lies at least that far back).
+    recent_.push_back({wall_seconds, sim.time(), sim.cycle()});
+    while (recent_.size() > 2 && wall_seconds - recent_[1].wall >= pace_window) recent_.pop_front();
+    const Sample& from = recent_.front();
+    const RunPace pace{from.time, sim.time(), from.cycle, sim.cycle(), wall_seconds - from.wall};
     const double rate =
         wall_seconds > 0 ? double(sim.cycle() - start_cycle_) * double(sim.particles().size()) / wall_seconds : 0.0;
     // The equilibrium measures of the last check (dem.end): mean and largest
@@ -67,6 +75,7 @@ class Progress {
   void start_at(double time, long cycle) {
     start_time_ = time;
     start_cycle_ = cycle;
+    recent_.assign(1, {0.0, time, cycle});
   }
   void finish() {
     if (!quiet_ && terminal_) fmt::print(stderr, "\n");
@@ -78,6 +87,12 @@ class Progress {
   double last_print_ = -1e9;
   double start_time_ = 0.0;
   long start_cycle_ = 0;
+  static constexpr double pace_window = 30.0;  // s of run time
+  struct Sample {
+    double wall, time;
+    long cycle;
+  };
+  std::deque<Sample> recent_{{0.0, 0.0, 0}};
 };
 
 }  // namespace diefill::dem

@@ -1,6 +1,6 @@
-// The progress line's time left (dem/io/progress.hpp): bounded by the run's
-// end limits, "at most" while the run may stop at rest, and never a number
-// before the pace is measured.
+// The progress line's time left (dem/io/progress.hpp): to the run's nearer end
+// limit, "sooner" while the run may stop at rest, and never a number before the
+// pace is measured.
 
 #include "dem/io/progress.hpp"
 
@@ -19,21 +19,21 @@ DemEnd limits(double time, long cycles, bool equilibrium) {
 
 TEST(TimeLeft, IsTheTimeLimitAtThePaceSoFar) {
   // 0.1 s of 0.4 s in 10 s of run time: 0.3 s more take 30 s.
-  EXPECT_EQ(time_left_text(limits(0.4, 0, false), {0.0, 0.1, 0, 1000, 10.0}), "30 s");
+  EXPECT_EQ(time_left_text(limits(0.4, 0, false), {0.0, 0.1, 0, 1000, 10.0}), "about 30 s");
 }
 
 TEST(TimeLeft, TakesTheNearerOfTheTimeAndCycleLimits) {
   // Time limit: 0.3 s more at 0.01 s/s = 30 s; cycle limit: 500 more cycles at 100/s = 5 s.
-  EXPECT_EQ(time_left_text(limits(0.4, 1500, false), {0.0, 0.1, 0, 1000, 10.0}), "5 s");
+  EXPECT_EQ(time_left_text(limits(0.4, 1500, false), {0.0, 0.1, 0, 1000, 10.0}), "about 5 s");
 }
 
-TEST(TimeLeft, CountsThePaceFromWhereThisProcessStarted) {
-  // Resumed at t = 0.2: 0.1 s in 10 s, 0.1 s more take 10 s (not 0.1 / (0.3 / 10)).
-  EXPECT_EQ(time_left_text(limits(0.4, 0, false), {0.2, 0.3, 2000, 3000, 10.0}), "10 s");
+TEST(TimeLeft, CountsThePaceFromThePaceStart) {
+  // From t = 0.2 (a resume, or the start of the last half minute): 0.1 s in 10 s, 0.1 s more take 10 s.
+  EXPECT_EQ(time_left_text(limits(0.4, 0, false), {0.2, 0.3, 2000, 3000, 10.0}), "about 10 s");
 }
 
-TEST(TimeLeft, SaysAtMostWhileTheRunMayStopAtRest) {
-  EXPECT_EQ(time_left_text(limits(0.4, 0, true), {0.0, 0.1, 0, 1000, 10.0}), "at most 30 s (sooner at rest)");
+TEST(TimeLeft, SaysSoonerWhileTheRunMayStopAtRest) {
+  EXPECT_EQ(time_left_text(limits(0.4, 0, true), {0.0, 0.1, 0, 1000, 10.0}), "about 30 s, sooner if it comes to rest");
 }
 
 TEST(TimeLeft, SaysItCannotKnowWithoutALimit) {
