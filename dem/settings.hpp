@@ -12,7 +12,7 @@ namespace diefill::dem {
 template <int dim>
 struct SimulationSettings {
   using Vec = typename Dimension<dim>::Vec;
-  Vec gravity = Vec::UnitY() * -9.81;
+  Vec gravity = Vec::UnitY() * -standard_gravity;
   ContactLaw particle_law;  // particle-particle: kn, ks, friction (or Hertz-Mindlin E*, G*)
   ContactLaw wall_law;      // particle-wall: kn_wall, ks_wall, wall_friction (or E*, G* with the wall)
   // hertz_mindlin: the particles' E and nu, which give their Rayleigh step

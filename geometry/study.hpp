@@ -38,6 +38,9 @@ struct Die {
   bool operator==(const Die&) const = default;
 };
 
+// The DEM's gravity, m/s^2, straight down (-y).
+inline constexpr double standard_gravity = 9.81;
+
 // The contact law (docs/dem.md): PFC's linear springs, or Hertz-Mindlin (no
 // slip) from the particles' and walls' elastic constants.
 enum class ContactModel {

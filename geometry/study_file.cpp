@@ -624,7 +624,39 @@ Powder read_powder(Section s, const Die& die) {
   return p;
 }
 
-DemSettings read_dem(Section s, const Powder& powder) {
+// The fixed step is for the first cycles, while the particles fall towards the
+// die. A particle that moves more than its radius in one step can pass a wall
+// before its contact is seen, and leave the die. Refused on load (check and dem
+// alike) when, within the fixed cycles, the particles can fall onto a solid edge
+// below the fill region (a wall or vent edge under it, at the speed of a fall
+// from the fill region's top, capped by g times the fixed phase's length) and
+// would cross more than the smallest radius in one step there.
+void refuse_fixed_step_past_contacts(Section& t, const DemTimeStep& step, const Powder& powder, const Die& die) {
+  if (step.fixed_cycles <= 0) return;
+  const Box& fill = powder.fill.region;
+  double floor = -std::numeric_limits<double>::infinity();  // the highest solid edge under the fill region
+  for (const geometry::Edge& e : die.outline.edges()) {
+    const bool horizontal = e.a.y() == e.b.y(), solid = e.kind != geometry::EdgeKind::atmosphere;
+    const bool under = std::max(e.a.x(), e.b.x()) > fill.min.x() && std::min(e.a.x(), e.b.x()) < fill.max.x();
+    if (horizontal && solid && under && e.a.y() <= fill.min.y()) floor = std::max(floor, e.a.y());
+  }
+  if (!std::isfinite(floor)) return;
+  const double phase = step.fixed * static_cast<double>(step.fixed_cycles);  // s
+  if (0.5 * standard_gravity * phase * phase < fill.min.y() - floor) return;  // none lands within it
+  const double speed = std::min(standard_gravity * phase, std::sqrt(2.0 * standard_gravity * (fill.max.y() - floor)));
+  const double move = speed * step.fixed;
+  if (move > powder.radius_min) {
+    t.fail("fixed", fmt::format(
+                        "the step of the first {} cycles (fixed_cycles): particles falling from the fill region land "
+                        "on the edge at y = {:g} m within them, at up to {:.3g} m/s, moving {:.3g} m in one step, more "
+                        "than the smallest radius {:g} m (powder.radius_min), so a contact could be missed and the "
+                        "particle leave the die. Lower dem.time_step.fixed (below {:.3g} s) or "
+                        "dem.time_step.fixed_cycles.",
+                        step.fixed_cycles, floor, speed, move, powder.radius_min, powder.radius_min / speed));
+  }
+}
+
+DemSettings read_dem(Section s, const Powder& powder, const Die& die) {
   DemSettings d;
   d.seed = static_cast<unsigned>(s.integer("seed", 1, 0, 4294967295L, "a whole number in [0, 2^32)"));
   d.replicates = static_cast<int>(s.integer("replicates", 1, 1, 32, "a number of DEM runs in [1, 32] (1: no replicates)"));
@@ -635,23 +667,7 @@ DemSettings read_dem(Section s, const Powder& powder) {
     d.time_step.fixed_cycles = t.integer("fixed_cycles", 1000, 0, 1'000'000'000'000L, "a cycle count >= 0");
     d.time_step.safety = t.number("safety", 0.8, [](double v) { return v > 0.0 && v <= 1.0; },
                                   "a safety factor in (0, 1] on the critical time step");
-    // The fixed step is for the first cycles, before the particles touch (free fall).
-    // A particle that moves more than its diameter in one step can pass through
-    // another particle or a wall without the contact being seen: refused here,
-    // not found later as a particle that left the die.
-    if (d.time_step.fixed_cycles > 0) {
-      const double g = 9.81;  // the DEM's gravity, m/s^2
-      const double fall_speed = g * d.time_step.fixed * static_cast<double>(d.time_step.fixed_cycles);
-      const double step_move = fall_speed * d.time_step.fixed;
-      if (step_move > 2.0 * powder.radius_min) {
-        t.fail("fixed", fmt::format(
-                            "the step of the first {} cycles (fixed_cycles): by their end a particle falling freely "
-                            "moves {:.3g} m in one step, more than the smallest particle's diameter {:g} m "
-                            "(powder.radius_min), so contacts would be missed. Keep 9.81 x fixed^2 x fixed_cycles "
-                            "under 2 radius_min: lower dem.time_step.fixed or dem.time_step.fixed_cycles.",
-                            d.time_step.fixed_cycles, step_move, 2.0 * powder.radius_min));
-      }
-    }
+    refuse_fixed_step_past_contacts(t, d.time_step, powder, die);
     t.finish();
   }
   {
@@ -952,7 +968,7 @@ double Study::dem_rest_speed() const {
   const int k = die.is_3d() ? 3 : 2;
   auto moment = [&](int n) { return b > a ? (std::pow(b, n + 1) - std::pow(a, n + 1)) / ((n + 1) * (b - a)) : std::pow(a, n); };
   const double mass_mean_radius = moment(k + 1) / moment(k);
-  return std::sqrt(2.0 * dem.end.kinetic_ratio * 9.81 * mass_mean_radius);
+  return std::sqrt(2.0 * dem.end.kinetic_ratio * standard_gravity * mass_mean_radius);
 }
 
 double Study::solid_area() const {
@@ -1084,7 +1100,7 @@ Study parse_study(const std::string& text, const std::filesystem::path& file, co
   }
   study.die = read_die(top.section("die", true));
   study.powder = read_powder(top.section("powder", true), study.die);
-  study.dem = read_dem(top.section("dem", true), study.powder);
+  study.dem = read_dem(top.section("dem", true), study.powder, study.die);
   check_dem_against_die(study, context);
   study.cfd = read_cfd(top.section("cfd", true), study.die);
   study.compare = read_compare(top.section("compare"), study.die);

@@ -66,8 +66,9 @@ cp "$model1" "$work/keep.toml"
 expect_error svg-onto-study "--svg .*keep.toml: that is the study file itself" -- check "$work/keep.toml" --svg "$work/keep.toml"
 cmp -s "$model1" "$work/keep.toml" || fail "svg-onto-study: the study file was changed"
 # An unwritable SVG path is reported and nothing is left behind.
-# A fixed step in which a falling particle would move more than its diameter: refused on load, so by check too.
-expect_error fixed-step-too-large "dem.time_step.fixed = 0.1: the step of the first 500 cycles .* moves .* more than the smallest particle's diameter" -- \
+# A fixed step in which a particle landing within the fixed cycles would move more than its
+# radius: refused on load, so by check too (the fall from 0.38 m reaches 2.47 m/s at y = 0.06 m).
+expect_error fixed-step-too-large "dem.time_step.fixed = 0.1: the step of the first 500 cycles .* land on the edge at y = 0.06 m .* at up to 2.47 m/s, moving 0.247 m in one step, more than the smallest radius 0.004 m" -- \
   check "$source_dir/studies/ci-small.toml" --set dem.time_step.fixed=0.1
 # diefill study's own options, refused before anything runs.
 : >"$work/a-file"

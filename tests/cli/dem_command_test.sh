@@ -19,12 +19,12 @@ for f in summary.json checkpoint.h5 frames/frame_000000.h5 vtk/particles.pvd vtk
 done
 
 # A fixed step above the critical step of the contacts the particles land in (800 cycles:
-# they land by about cycle 300, moving under 3 mm a step, so the load check lets it pass).
+# they land by about cycle 300, moving under 2.5 mm a step, so the load check lets it pass).
 expect_error step-above-critical "fixed.*critical|critical.*lower dem.time_step.fixed" -- \
   dem "$study" --quiet --out "$work/dt" --set dem.time_step.fixed=1e-3 --set dem.time_step.fixed_cycles=800
-# One in which a falling particle would move more than its diameter: refused on load, nothing run.
-expect_error step-past-contacts "dem.time_step.fixed = 0.001: the step of the first 100000 cycles .* more than the smallest particle's diameter" -- \
-  dem "$study" --quiet --out "$work/dt-far" --set dem.time_step.fixed=1e-3 --set dem.time_step.fixed_cycles=100000
+# One in which a landing particle would move more than its radius: refused on load, nothing run.
+expect_error step-past-contacts "dem.time_step.fixed = 0.01: the step of the first 100000 cycles .* more than the smallest radius" -- \
+  dem "$study" --quiet --out "$work/dt-far" --set dem.time_step.fixed=1e-2 --set dem.time_step.fixed_cycles=100000
 [ ! -e "$work/dt-far" ] || fail "step-past-contacts: the output folder was created"
 expect_error fill-too-small "holds [0-9]+ particles" -- \
   dem "$study" --quiet --out "$work/fill" --set powder.fill.count=330

@@ -19,7 +19,8 @@ for f in bin/diefill share/diefill/scripts/plotlib.py share/diefill/report/make_
 done
 # The installed command takes its own share/diefill, not the source tree it was built from.
 "$prefix/bin/diefill" --version >"$work/version" 2>&1 || fail "installed diefill --version failed"
-grep -q "plot scripts and report generator: $prefix/share/diefill\$" "$work/version" ||
+# (/proc/self/exe is the real path: a symbolic link in TMPDIR resolved.)
+grep -q "plot scripts and report generator: $(realpath "$prefix")/share/diefill\$" "$work/version" ||
   fail "the installed diefill does not take PREFIX/share/diefill: $(cat "$work/version")"
 "$prefix/bin/diefill" check "$prefix/share/diefill/studies/ci-small.toml" >/dev/null 2>&1 ||
   fail "the installed diefill cannot check an installed study"

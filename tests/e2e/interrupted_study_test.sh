@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
-# Shows that a `diefill study` interrupted at a random moment (SIGKILL to diefill
-# alone, whose OpenFOAM tools must end with it; then SIGINT to its process group,
-# as a terminal's Ctrl-C sends it) is never taken as done: a
+# Shows that a `diefill study` interrupted at a random moment (SIGKILL, then SIGTERM,
+# to diefill alone, whose OpenFOAM tools must end with it; then SIGINT to its process
+# group, as a terminal's Ctrl-C sends it) is never taken as done: a
 # plain rerun afterwards gives the same comparison as a run never interrupted. The
 # interrupted runs are `--force` reruns over a finished one, whose stage marks from
 # before must not survive (issue 19). ci-small, interfoam only, shortened runs; the
@@ -29,22 +29,22 @@ RANDOM=19
 # A moment from 0.3 s to 80 % of the stages' time (study.json's total stops before the report).
 moment() { awk -v s="$seconds" -v r=$((RANDOM % 1000)) 'BEGIN { print 0.3 + (0.8 * s - 0.3) * r / 1000 }'; }
 landed=0
-for signal in KILL INT INT; do
+for signal in KILL TERM INT; do
   at=$(moment)
   # Its own process group, to signal as a terminal does; SIGINT restored to its default,
   # which a shell's background job would otherwise ignore.
   setsid env --default-signal=INT "$diefill" study "$study" "${sets[@]}" --threads 2 --out elsewhere --force >"stopped-$signal.log" 2>&1 & pid=$!
   sleep "$at"
   stage=$(grep "^== " "stopped-$signal.log" | tail -1)
-  if [ "$signal" = KILL ]; then
-    kill -KILL "$pid" 2>/dev/null  # diefill alone: what it started must end with it
+  if [ "$signal" != INT ]; then
+    kill -"$signal" "$pid" 2>/dev/null  # diefill alone: what it started must end with it
   else
     kill -INT -- -"$pid" 2>/dev/null
   fi
   wait "$pid"
   status=$?
   echo "SIG$signal at $at s, in '$stage': exit $status"
-  if [ "$signal" = KILL ]; then
+  if [ "$signal" != INT ]; then
     # An OpenFOAM tool left running would go on writing into the case the rerun claims.
     for _ in 1 2 3 4 5 6 7 8 9 10; do
       left=$(pgrep -a -g "$pid" | grep -E "Foam|mpirun|blockMesh|setFields|decomposePar")
@@ -52,9 +52,9 @@ for signal in KILL INT INT; do
       sleep 1
     done
     kill -KILL -- -"$pid" 2>/dev/null
-    [ -z "$left" ] || fail "an OpenFOAM tool outlived the killed diefill by 10 s: $left"
+    [ -z "$left" ] || fail "an OpenFOAM tool outlived diefill (SIG$signal) by 10 s: $left"
   fi
-  [ "$signal" = INT ] && [ $status -ne 0 ] && [ $status -ne 130 ] && fail "SIGINT: exit $status, not 130"
+  [ "$signal" != KILL ] && [ $status -ne 0 ] && [ $status -ne 130 ] && fail "SIG$signal: exit $status, not 130"
   [ $status -ne 0 ] && landed=$((landed + 1))
 done
 [ $landed -gt 0 ] || fail "no signal landed before the study ended: nothing was interrupted"
