@@ -73,7 +73,6 @@ class Progress {
   }
   // Where this process took the run up (0, or the checkpoint resumed from).
   void start_at(double time, long cycle) {
-    start_time_ = time;
     start_cycle_ = cycle;
     recent_.assign(1, {0.0, time, cycle});
   }
@@ -85,7 +84,6 @@ class Progress {
   DemEnd end_;
   bool quiet_, terminal_;
   double last_print_ = -1e9;
-  double start_time_ = 0.0;
   long start_cycle_ = 0;
   static constexpr double pace_window = 30.0;  // s of run time
   struct Sample {
