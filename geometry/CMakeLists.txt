@@ -3,7 +3,14 @@
 add_library(diefill_geometry
   outline.cpp
   grid.cpp
+  study.cpp
   study_file.cpp
+  study_section.cpp
+  study_printer.cpp
+  read_die.cpp
+  read_powder.cpp
+  read_dem.cpp
+  read_cfd.cpp
   svg.cpp
 )
 add_library(diefill::geometry ALIAS diefill_geometry)

@@ -1,6 +1,7 @@
 #pragma once
 // A study: one die, one powder and how each method runs on them. Filled in one
-// place (study_file.cpp) from a TOML study file, SI units throughout, y up.
+// place (the section readers, study_readers.hpp) from a TOML study file, SI
+// units throughout, y up. Each default is written once, here.
 // docs/study-file.md documents every key.
 
 #include <filesystem>

@@ -59,6 +59,33 @@ TEST(StudyFile, LoadsTheValuesItStates) {
   EXPECT_DOUBLE_EQ(s.dem.end.time, 1.0);
 }
 
+// Every key a study leaves out takes the default its struct declares
+// (geometry/study.hpp, the one place a default is written): the sections kValid
+// does not touch equal default-constructed ones.
+TEST(StudyFile, AnAbsentKeyTakesItsStructsDefault) {
+  const Study s = parse_study(kValid, "unit.toml");
+  EXPECT_EQ(s.powder.damping, Damping{});
+  EXPECT_EQ(s.dem.time_step, DemTimeStep{});
+  EXPECT_EQ(s.dem.output, DemOutput{});
+  EXPECT_EQ(s.dem.history, DemHistory{});
+  EXPECT_EQ(s.compare, CompareSettings{});
+  EXPECT_EQ(s.metrics, FillMetrics{});
+  DemEnd end;
+  end.time = 1.0;
+  EXPECT_EQ(s.dem.end, end);
+  CfdSettings cfd;
+  cfd.cell_size = 0.01;
+  EXPECT_EQ(s.cfd, cfd);
+  const Powder defaults;
+  EXPECT_EQ(s.powder.contact_model, defaults.contact_model);
+  EXPECT_EQ(s.powder.kn, defaults.kn);
+  EXPECT_EQ(s.powder.ks, defaults.ks);
+  EXPECT_EQ(s.powder.kn_wall, s.powder.kn);  // the walls' default: the particles' value
+  EXPECT_EQ(s.powder.wall_friction, defaults.wall_friction);
+  EXPECT_EQ(s.die.depth, Die{}.depth);
+  EXPECT_EQ(s.dem.seed, DemSettings{}.seed);
+}
+
 TEST(StudyFile, ShippedStudiesLoad) {
   for (const char* name : {"thesis-model1", "thesis-model2", "ci-small"}) {
     const Study s = load_study(kSource + "/studies/" + name + ".toml");

@@ -1,0 +1,122 @@
+// [cfd], [compare] and [metrics].
+#include "geometry/study_readers.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace diefill::geometry {
+
+CfdSettings read_cfd(StudySection s, const Die& die) {
+  CfdSettings c;
+  const std::vector<std::string> known{"interfoam", "kinetic", "mixing"};
+  if (s.has("models")) {  // absent: the struct's default list
+    c.models.clear();
+    for (const toml::node& n : s.array("models")) {
+      const auto name = n.value<std::string>();
+      if (!name || std::find(known.begin(), known.end(), *name) == known.end()) {
+        s.fail("models", "lists an unknown model; allowed: interfoam, kinetic, mixing.");
+      }
+      if (std::find(c.models.begin(), c.models.end(), *name) != c.models.end()) {
+        s.fail("models", "lists " + *name + " twice.");
+      }
+      c.models.push_back(*name);
+    }
+    if (c.models.empty()) s.fail("models", "is empty; list at least one of interfoam, kinetic, mixing.");
+  }
+  c.cell_size = s.number("cell_size", std::nullopt, positive, "a cell size > 0 in metres");
+  c.end_time = s.number("end_time", c.end_time, positive, "a simulated time > 0 in seconds");
+  c.write_interval = s.number("write_interval", c.write_interval, [&](double v) { return v > 0.0 && v <= c.end_time; },
+                              "a time > 0 and <= end_time in seconds");
+  c.max_courant = s.number("max_courant", c.max_courant, [](double v) { return v > 0.0 && v <= 5.0; },
+                           "a Courant number in (0, 5]");
+  c.viscosity = s.number("viscosity", c.viscosity, positive, "a dynamic viscosity > 0 in Pa s");
+  // Unset: measured by diefill calibrate on the study's powder.
+  const auto fraction = [](double v) { return v > 0.0 && v < 1.0; };
+  if (s.has("alpha_max")) c.alpha_max = {s.number("alpha_max", 0.0, fraction, "a packing fraction in (0, 1)"), "study file"};
+  if (s.has("bulk_packing")) {
+    c.bulk_packing = {s.number("bulk_packing", 0.0, fraction, "a packing fraction in (0, 1)"), "study file"};
+  }
+  if (s.has("friction_angle")) {
+    c.friction_angle = {s.number("friction_angle", 0.0, [](double v) { return v >= 0.0 && v < 90.0; },
+                                 "an angle in [0, 90) degrees"),
+                        "study file"};
+  }
+  c.time_step = s.number("time_step", c.time_step, [&](double v) { return v >= 0.0 && v <= c.end_time; },
+                         "a time step in seconds, 0 (adaptive, limited by max_courant) or fixed in (0, end_time]");
+  c.rheology = s.choice("rheology", c.rheology, {"newtonian", "herschel_bulkley"});
+  if (s.has("yield_stress")) {
+    c.yield_stress = {s.number("yield_stress", 0.0, non_negative, "a yield stress >= 0 in Pa"), "study file"};
+  }
+  c.flow_index = s.number("flow_index", c.flow_index, [](double v) { return v > 0.0 && v <= 2.0; },
+                          "a power-law index in (0, 2]");
+  c.mixing_end_time = s.number("mixing_end_time", c.mixing_end_time, positive, "a simulated time > 0 in seconds");
+  c.stop_at_rest = s.boolean("stop_at_rest", c.stop_at_rest);
+  if (s.has("rest_speed")) c.rest_speed = s.number("rest_speed", 0.0, positive, "an rms powder speed > 0 in m/s");
+  c.rest_window = s.number("rest_window", c.rest_window, positive, "a time > 0 in seconds to average the powder's speed over");
+  if (s.has("rest_after")) {
+    c.rest_after = s.number("rest_after", 0.0, [&](double v) { return v >= 0.0 && v < c.end_time; },
+                            "a time >= 0 and below end_time in seconds");
+  }
+  if (s.has("fill_region")) {
+    c.fill_region = s.box("fill_region", "the CFD start region");
+    const double inside = die.outline.area_inside(*c.fill_region);
+    if (inside < c.fill_region->area() * (1.0 - 1e-9)) {
+      s.fail("fill_region", fmt::format("the CFD start region reaches outside the die: only {:.4g} of its {:.4g} m^2 "
+                                        "lie inside the outline. Move it inside.", inside, c.fill_region->area()));
+    }
+  }
+  s.finish();
+  return c;
+}
+
+
+CompareSettings read_compare(StudySection s, const Die& die) {
+  CompareSettings c;
+  c.spacing = s.number("spacing", c.spacing, non_negative, "a grid spacing >= 0 in metres (0: the CFD cell size)");
+  auto known_region = [&](const std::string& name) {
+    return std::any_of(die.regions.begin(), die.regions.end(), [&](const Region& r) { return r.name == name; });
+  };
+  std::string names;
+  for (const Region& r : die.regions) names += (names.empty() ? "" : ", ") + r.name;
+  // The default names the thesis dies' main section; a die without one profiles its whole width.
+  c.profile_region = s.text("profile_region", c.profile_region);
+  if (s.has("profile_region") && !known_region(c.profile_region)) {
+    s.fail("profile_region", "names no region of the die; it has: " + (names.empty() ? "none" : names) + ".");
+  }
+  if (s.has("die_regions")) {
+    for (const toml::node& n : s.array("die_regions")) {
+      const auto name = n.value<std::string>();
+      if (!name || !known_region(*name)) {
+        s.fail("die_regions", "must list regions of the die; it has: " + (names.empty() ? "none" : names) + ".");
+      }
+      c.die_regions.push_back(*name);
+    }
+  }
+  c.density_margin = s.number("density_margin", c.density_margin, [](double v) { return v > 0.0 && v < 1.0; },
+                              "a relative tolerance in (0, 1), e.g. 0.02 for 2 %");
+  s.finish();
+  return c;
+}
+
+
+FillMetrics read_metrics(StudySection s, const Die& die) {
+  FillMetrics m;
+  std::string names;
+  for (const Region& r : die.regions) names += (names.empty() ? "" : ", ") + r.name;
+  m.region = s.text("fill_region", m.region);
+  if (!m.region.empty() &&
+      std::none_of(die.regions.begin(), die.regions.end(), [&](const Region& r) { return r.name == m.region; })) {
+    s.fail("fill_region", "names no region of the die; it has: " + (names.empty() ? "none" : names) + ".");
+  }
+  m.slow_fill_packing = s.number("slow_fill_packing", m.slow_fill_packing, [](double v) { return v >= 0.0 && v <= 1.0; },
+                                 "a solid fraction in [0, 1] (0: no fill ratio)");
+  if (m.slow_fill_packing > 0.0 && m.region.empty()) {
+    s.fail("slow_fill_packing", "needs fill_region, the region (the die cavity) whose fill it measures.");
+  }
+  m.map_spacing = s.number("map_spacing", m.map_spacing, non_negative, "a cell size >= 0 in metres (0: 4 radius_max)");
+  s.finish();
+  return m;
+}
+
+}  // namespace diefill::geometry

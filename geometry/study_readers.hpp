@@ -1,0 +1,34 @@
+#pragma once
+// The readers of a study file's sections, one a section (read_die.cpp,
+// read_powder.cpp, read_dem.cpp, read_cfd.cpp), and the checks across
+// sections. Each reader starts from its struct's defaults (geometry/study.hpp,
+// where every default is written once) and takes a key's fallback from there,
+// and ends with finish(), so that an unknown key is refused.
+
+#include <string>
+#include <vector>
+
+#include "geometry/study.hpp"
+#include "geometry/study_section.hpp"
+
+namespace diefill::geometry {
+
+Die read_die(StudySection die);
+// A prescribed motion, `key` = { kind = ..., ... } (geometry/motion.hpp); only
+// the keys of its kind are allowed. Absent: no motion.
+Motion read_motion(StudySection& parent, const std::string& key);
+// [dem.walls.NAME]: sets of walls with a motion, appearing and vanishing at given times.
+std::vector<WallSet> read_wall_sets(StudySection walls);
+Powder read_powder(StudySection powder, const Die& die);
+DemSettings read_dem(StudySection dem, const Powder& powder, const Die& die);
+CfdSettings read_cfd(StudySection cfd, const Die& die);
+CompareSettings read_compare(StudySection compare, const Die& die);
+FillMetrics read_metrics(StudySection metrics, const Die& die);
+
+// What the [dem] section names must exist in the die and the fill.
+void check_dem_against_die(const Study& study, const StudyFileContext& context);
+// Wall sets at rest lie within the outline's bounding box (a unit slip, mm
+// for m, would put them far outside the die).
+void check_wall_sets(const Study& study, const StudyFileContext& context);
+
+}  // namespace diefill::geometry
