@@ -8,6 +8,13 @@ add_library(diefill_dem
   settings.cpp
   generation.cpp
   simulation.cpp
+  simulation_checkpoint.cpp
+  simulation_end.cpp
+  simulation_forces.cpp
+  simulation_leaks.cpp
+  simulation_lists.cpp
+  simulation_queries.cpp
+  simulation_wall_sets.cpp
   measure.cpp
   coarse_grain.cpp
 )
