@@ -187,9 +187,9 @@ void Simulation<dim>::validate() const {
 template <int dim>
 void Simulation<dim>::derive_particle_constants() {
   const std::size_t n = particles_.size();
-  inverse_mass_.resize(n);
-  inverse_inertia_.resize(n);
-  free_step_rate_.resize(n);
+  constants_.inverse_mass.resize(n);
+  constants_.inverse_inertia.resize(n);
+  constants_.free_step_rate.resize(n);
   unbalanced_.assign(n, 0.0);
   wall_force_on_.assign(n, Vec::Zero());
   pair_sums_.assign(n, PairSums{});
@@ -199,21 +199,21 @@ void Simulation<dim>::derive_particle_constants() {
   // critical step, with or without contacts, is its Rayleigh step.
   const bool hertz = settings_.particle_law.model == ContactModel::hertz_mindlin;
   double mgr = 0.0;
-  total_mass_ = 0.0;
+  constants_.total_mass = 0.0;
   for (std::size_t p = 0; p < n; ++p) {
     const double m = particles_.mass[p], r = particles_.radius[p];
-    total_mass_ += m;
-    inverse_mass_[p] = 1.0 / m;
-    inverse_inertia_[p] = 1.0 / particles_.inertia[p];
+    constants_.total_mass += m;
+    constants_.inverse_mass[p] = 1.0 / m;
+    constants_.inverse_inertia[p] = 1.0 / particles_.inertia[p];
     if (hertz) {
       const double rayleigh = rayleigh_time_step_of<dim>(r, m, settings_.particle_material);
-      free_step_rate_[p] = 1.0 / (rayleigh * rayleigh);
+      constants_.free_step_rate[p] = 1.0 / (rayleigh * rayleigh);
     } else {
-      free_step_rate_[p] = contact_rate(Eigen::Array2d(k_max, ks_max), inverse_mass_[p], inverse_inertia_[p], r);
+      constants_.free_step_rate[p] = contact_rate(Eigen::Array2d(k_max, ks_max), constants_.inverse_mass[p], constants_.inverse_inertia[p], r);
     }
     mgr += m * r;
   }
-  mean_mgr_ = n > 0 ? settings_.gravity.norm() * mgr / static_cast<double>(n) : 0.0;
+  constants_.mean_mgr = n > 0 ? settings_.gravity.norm() * mgr / static_cast<double>(n) : 0.0;
 }
 
 // ---------------------------------------------------------------------------
@@ -245,8 +245,8 @@ void Simulation<dim>::step() {
     const int set = walls_[k].set;
     // A wall set's walls are placed from the closed form below, the others integrated.
     if (set < 0 || !settings_.wall_sets[static_cast<std::size_t>(set)].motion.moves()) move_wall(walls_[k], dt_);
-    wall_offset_since_build_[k] += dt_ * walls_[k].velocity;
-    if (wall_offset_since_build_[k].norm() > half_skin) moved_far_ = true;
+    moves_.wall_offset_since_build[k] += dt_ * walls_[k].velocity;
+    if (moves_.wall_offset_since_build[k].norm() > half_skin) moved_far_ = true;
   }
   // (time_ + dt_ is the time_ of the next cycle, to the bit.)
   const bool appeared_or_vanished = place_wall_sets(time_ + dt_);

@@ -121,7 +121,7 @@ class Simulation {
   static constexpr long default_sort_interval = 1000;
   // How the sort orders the cells (spatial_sort.hpp; default rows). Part of
   // the run's definition, as the interval is: a restored run must use the same.
-  void set_cell_order(CellOrder order) { cell_order_ = order; }
+  void set_cell_order(CellOrder order) { sorting_.cell_order = order; }
 
   // The state to resume from. Taking a snapshot makes this simulation rebuild
   // its neighbour lists at the next cycle, exactly as restore() does, so a run
@@ -190,6 +190,7 @@ class Simulation {
   void measure_balance();
   void update_end_reason();
 
+  // --- The walls and particles, and what is derived from them once.
   std::vector<Wall<dim>> walls_;
   std::vector<Wall<dim>> wall_rest_;  // the walls as built: wall sets at zero displacement
   Eigen::Vector2d outline_offset_ = Eigen::Vector2d::Zero();  // the die set's displacement now
@@ -198,19 +199,22 @@ class Simulation {
   SimulationSettings<dim> settings_;
   std::optional<geometry::Outline> outline_;
 
-  // Per-particle constants derived from the particles.
-  std::vector<double> inverse_mass_, inverse_inertia_;
-  std::vector<double> free_step_rate_;  // contact_rate with one stiffest contact (hertz_mindlin: 1 / Rayleigh step^2)
   // 1 / (critical step)^2 of a particle under the normal and shear stiffness
   // sums k: max(k_n / m, k_s R^2 / I). Products, not the ratios m / k_n and
   // I / (k_s R^2): the step takes it for every particle, every cycle.
   static double contact_rate(const Eigen::Array2d& k, double inverse_mass, double inverse_inertia, double radius) {
     return std::max(k[0] * inverse_mass, k[1] * radius * radius * inverse_inertia);
   }
-  double mean_mgr_ = 0.0;
-  double total_mass_ = 0.0;  // of all particles, for the weight the walls must carry
+  // Per-particle constants (derive_particle_constants), fixed while the particles are.
+  struct ParticleConstants {
+    std::vector<double> inverse_mass, inverse_inertia;
+    std::vector<double> free_step_rate;  // contact_rate with one stiffest contact (hertz_mindlin: 1 / Rayleigh step^2)
+    double mean_mgr = 0.0;    // mean m |g| r, the kinetic ratio's scale
+    double total_mass = 0.0;  // of all particles, for the weight the walls must carry
+  };
+  ParticleConstants constants_;
 
-  // Neighbour lists and contact histories.
+  // --- Neighbour lists and contact histories.
   NeighbourList<dim> neighbour_list_;
   // The list entries and, beside them, their histories and whether their
   // bodies touched at the last step (pair_touched_[k] is
@@ -226,24 +230,34 @@ class Simulation {
     std::int32_t particle, edge;
   };
   std::vector<EdgeCandidate> leak_candidates_;  // centres within a skin of an outline edge
-  // The positions at the last list build, in single precision (half the bytes
-  // that the step's moved-far test streams through the cache), and the
-  // largest distance that rounding put between a stored and a true position:
-  // the test allows half the skin less that, so it never misses a particle
-  // that moved half a skin.
-  std::vector<Eigen::Matrix<float, dim, 1>> position_at_build_;
-  double build_rounding_ = 0.0;
-  // The moved-far test reads position_at_build_ only on steps where a move
-  // of half a skin is possible: move_bound_ bounds every |x - x_build| from
-  // above (the largest measured at the last test, plus each step's largest
-  // |v| dt since), and the step tests when the bound, with two more steps
-  // like the last, reaches the limit. The lists are rebuilt on the same
-  // steps as with a test every step.
-  double move_bound_ = 0.0;
-  double last_move_increment_ = 0.0;
-  double position_rounding_ = 0.0;  // what rounding may add to a step's move, at most
-  bool test_moves_ = true;
-  double move_limit() const { return 0.5 * settings_.skin - build_rounding_; }
+  // Per particle: its first pair as i and its first wall contact (CSR over the lists).
+  std::vector<std::int32_t> as_i_start_, wall_start_;
+  mutable bool rebuild_due_ = true;
+  long neighbour_builds_ = 0;
+
+  // --- When the lists are due: how far particles and walls moved since the last build.
+  struct MovesSinceBuild {
+    // The positions at the last list build, in single precision (half the
+    // bytes that the step's moved-far test streams through the cache), and the
+    // largest distance that rounding put between a stored and a true
+    // position: the test allows half the skin less that, so it never misses a
+    // particle that moved half a skin.
+    std::vector<Eigen::Matrix<float, dim, 1>> position_at_build;
+    double build_rounding = 0.0;
+    // The moved-far test reads position_at_build only on steps where a move
+    // of half a skin is possible: `bound` bounds every |x - x_build| from
+    // above (the largest measured at the last test, plus each step's largest
+    // |v| dt since), and the step tests when the bound, with two more steps
+    // like the last, reaches the limit. The lists are rebuilt on the same
+    // steps as with a test every step.
+    double bound = 0.0;
+    double last_increment = 0.0;
+    double position_rounding = 0.0;  // what rounding may add to a step's move, at most
+    bool test = true;                // whether this step tests the moves
+    std::vector<Vec> wall_offset_since_build;
+  };
+  MovesSinceBuild moves_;
+  double move_limit() const { return 0.5 * settings_.skin - moves_.build_rounding; }
   // Its square; below zero where the limit is (every particle then counts as
   // moved far, and the lists are rebuilt each step).
   double move_limit2() const {
@@ -251,16 +265,11 @@ class Simulation {
     return limit > 0.0 ? limit * limit : -1.0;
   }
   void bound_the_moves(const StepMeasures& m);
-  std::vector<Vec> wall_offset_since_build_;
-  mutable bool rebuild_due_ = true;
-  long neighbour_builds_ = 0;
 
-  // Per particle: its first pair as i and its first wall contact (CSR over the lists).
-  std::vector<std::int32_t> as_i_start_, wall_start_;
-  // Threads: particles in equal contiguous shares; the pairs that cross from
-  // one share into a later one are evaluated first, into slots (in list order,
-  // share by share: cross_start_), and gathered by their j (incoming_, by j then
-  // slot, share by share: incoming_start_).
+  // --- Threads: particles in equal contiguous shares; the pairs that cross
+  // from one share into a later one are evaluated first, into slots (in list
+  // order, share by share: cross_start), and gathered by their j (incoming, by
+  // j then slot, share by share: incoming_start).
   struct PairResult {
     Vec force = Vec::Zero();  // on i (j gets minus it)
     Spin torque_i = Dimension<dim>::zero_spin(), torque_j = Dimension<dim>::zero_spin();
@@ -268,22 +277,31 @@ class Simulation {
   struct Incoming {
     std::int32_t particle, slot;
   };
-  int share_count_ = 0;  // the shares the index below was built for; 0: not built for the current lists
+  struct ThreadShares {
+    int count = 0;  // the shares the index below was built for; 0: not built for the current lists
+    std::vector<std::int32_t> start, cross_start, incoming_start, cross_pairs;
+    std::vector<double> particle_cost;  // split_into_shares' scratch
+    std::vector<Incoming> incoming;
+    std::vector<PairResult> pair_results;  // one per crossing pair
+    std::vector<StepMeasures> measures;    // each share's, combined in share order
+    std::vector<char> moved;               // each share's moved-far flag
+  };
+  ThreadShares shares_;
   static int share_count_for(int threads) { return std::max(threads, 1); }  // one share per thread
-  std::vector<std::int32_t> share_start_, cross_start_, incoming_start_, cross_pairs_;
-  std::vector<double> particle_cost_;  // split_into_shares' scratch
-  std::vector<Incoming> incoming_;
-  std::vector<PairResult> pair_results_;  // one per crossing pair
-  std::vector<StepMeasures> share_measures_;
-  std::vector<char> share_moved_;
-  // Reordering by cells (spatial_sort.hpp), with its scratch arrays (kept).
-  long sort_interval_ = default_sort_interval;
-  CellOrder cell_order_ = CellOrder::rows;
-  SpatialSort<dim> spatial_sort_;
-  std::vector<std::int32_t> new_index_;
-  std::vector<Vec> scratch_vec_;        // also for spins in 3D
-  std::vector<double> scratch_double_;  // also for spins in 2D
-  std::vector<std::int64_t> scratch_id_;
+
+  // --- Reordering by cells (spatial_sort.hpp), with its scratch arrays (kept).
+  struct Sorting {
+    long interval = default_sort_interval;
+    CellOrder cell_order = CellOrder::rows;
+    SpatialSort<dim> sort;
+    std::vector<std::int32_t> new_index;
+    std::vector<Vec> scratch_vec;        // also for spins in 3D
+    std::vector<double> scratch_double;  // also for spins in 2D
+    std::vector<std::int64_t> scratch_id;
+  };
+  Sorting sorting_;
+
+  // --- What a force pass leaves per particle.
   std::vector<double> unbalanced_;  // |F_unbalanced| per particle, on measuring cycles
   std::vector<Vec> wall_force_on_;  // the walls' force on each particle, on measuring cycles
   // Per particle, what the pair passes add up and the integrator empties: the
@@ -300,6 +318,7 @@ class Simulation {
   };
   std::vector<PairSums> pair_sums_;
 
+  // --- The clock and the run's end.
   double time_ = 0.0;
   long cycle_ = 0;
   double dt_ = 0.0;

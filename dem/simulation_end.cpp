@@ -48,10 +48,10 @@ void Simulation<dim>::measure_balance() {
   // ratio-maximum`). A ball's unbalanced force is the sum of its contact
   // forces and its weight (PFC's ball.force.unbal), so its applied force is
   // the sum of their magnitudes.
-  const Vec weight = total_mass_ * settings_.gravity;
+  const Vec weight = constants_.total_mass * settings_.gravity;
   const double mean_applied = (contact_sum + pair_sum + weight.norm()) / n;
   balance_.max_force_ratio = mean_applied > 0.0 ? unbalanced_max / mean_applied : infinity;
-  balance_.kinetic_ratio = mean_mgr_ > 0.0 ? (kinetic_energy() / n) / mean_mgr_ : infinity;
+  balance_.kinetic_ratio = constants_.mean_mgr > 0.0 ? (kinetic_energy() / n) / constants_.mean_mgr : infinity;
   // At rest the walls carry the whole weight: every pair force cancels in the
   // sum over the particles, so what the walls do not carry accelerates the
   // bed as a whole (a bed still settling onto its floor, however slowly).

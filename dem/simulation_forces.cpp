@@ -54,13 +54,13 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
   const Vec* v = particles_.velocity.data();
   const Spin* w = particles_.spin.data();
   const double* radius = particles_.radius.data();
-  const double* inverse_mass = inverse_mass_.data();
+  const double* inverse_mass = constants_.inverse_mass.data();
   const PairEntry* pairs = pairs_.data();
   ContactHistory<dim>* histories = pair_histories_.data();
   std::uint8_t* touched = pair_touched_.data();
-  PairResult* results = pair_results_.data();
+  PairResult* results = shares_.pair_results.data();
   PairSums* sums = pair_sums_.data();
-  const std::int32_t* cross_pairs = cross_pairs_.data();
+  const std::int32_t* cross_pairs = shares_.cross_pairs.data();
   const double period_z = settings_.period_z;
 
   Lanes lanes;
@@ -191,16 +191,16 @@ void Simulation<dim>::compute_pair_forces(std::size_t begin, std::size_t end, st
   integrate_upto(particle_end);
 }
 
-// The crossing pairs that end in particles [begin, end) (incoming_ entries
+// The crossing pairs that end in particles [begin, end) (shares_.incoming entries
 // [first, last)), into those particles' accumulators: by j, then ascending i.
 template <int dim>
 void Simulation<dim>::gather_incoming(std::size_t first, std::size_t last) {
   const std::uint8_t* touched = pair_touched_.data();
-  const std::int32_t* cross_pairs = cross_pairs_.data();
-  const PairResult* results = pair_results_.data();
+  const std::int32_t* cross_pairs = shares_.cross_pairs.data();
+  const PairResult* results = shares_.pair_results.data();
   PairSums* sums = pair_sums_.data();
   for (std::size_t a = first; a < last; ++a) {
-    const Incoming& in = incoming_[a];
+    const Incoming& in = shares_.incoming[a];
     if (touched[cross_pairs[in.slot]] == 0) continue;
     const PairResult& r = results[in.slot];
     PairSums& into = sums[in.particle];
@@ -221,7 +221,7 @@ void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, b
   Spin* w = particles_.spin.data();
   const double* radius = particles_.radius.data();
   const double* mass = particles_.mass.data();
-  const Eigen::Matrix<float, dim, 1>* x_build = position_at_build_.data();
+  const Eigen::Matrix<float, dim, 1>* x_build = moves_.position_at_build.data();
   const std::int32_t* wall_start = wall_start_.data();
   WallContact<dim>* wall_contacts = wall_contacts_.data();
   PairSums* sums = pair_sums_.data();
@@ -229,7 +229,7 @@ void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, b
   const double alpha = settings_.local_damping;
   const double dt = dt_;
   const double limit2 = move_limit2();
-  const bool test_moves = test_moves_;
+  const bool test_moves = moves_.test;
   [[maybe_unused]] const double period_z = settings_.period_z;  // 3D only
   const ContactLaw& law = settings_.particle_law;
   const ContactLaw& wall_law = settings_.wall_law;
@@ -281,8 +281,8 @@ void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, b
       f += local_damping_vector(f, v[p], alpha);
       t += D::local_damping(t, w[p], alpha);
     }
-    v[p] += (inverse_mass_[p] * dt) * f;
-    w[p] += (inverse_inertia_[p] * dt) * t;
+    v[p] += (constants_.inverse_mass[p] * dt) * f;
+    w[p] += (constants_.inverse_inertia[p] * dt) * t;
     x[p] += dt * v[p];
     if constexpr (dim == 3) {
       // Periodic z: a centre that crossed z = 0 or z = period is put back at
@@ -313,14 +313,14 @@ void Simulation<dim>::gather_and_integrate(std::size_t begin, std::size_t end, b
 
     // 1 / (critical step)^2 of this particle with its current contacts.
     if (k[0] > 0.0) {
-      const double rate = contact_rate(k, inverse_mass_[p], inverse_inertia_[p], radius[p]);
+      const double rate = contact_rate(k, constants_.inverse_mass[p], constants_.inverse_inertia[p], radius[p]);
       if (rate > m.max_contact_rate) {  // ties: the lowest index, as the particles are visited in order
         m.max_contact_rate = rate;
         m.critical_particle = static_cast<std::int32_t>(p);
       }
       m.max_rate = std::max(m.max_rate, rate);
     } else {
-      m.max_rate = std::max(m.max_rate, free_step_rate_[p]);
+      m.max_rate = std::max(m.max_rate, constants_.free_step_rate[p]);
     }
   }
   measures = m;
@@ -331,9 +331,9 @@ template <int dim>
 typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(bool measure) {
   // Every sort_interval cycles (a function of the cycle, not of when lists are
   // rebuilt or snapshots taken) the particles are reordered along the curve.
-  if (sort_interval_ > 0 && cycle_ % sort_interval_ == 0) sort_particles();
+  if (sorting_.interval > 0 && cycle_ % sorting_.interval == 0) sort_particles();
   const int threads = settings_.threads;
-  if (share_count_ != share_count_for(threads)) build_gather_index();  // after a list build, or on new threads
+  if (shares_.count != share_count_for(threads)) build_gather_index();  // after a list build, or on new threads
 
   StepMeasures m;
   bool moved_far = false;
@@ -356,10 +356,10 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
     // dense 3D bed, 2 threads ran 1.3x one thread instead of 1.7x.) The
     // crossing pairs are split evenly by count, not by share: they all
     // start in the earlier shares.
-    const auto shares = static_cast<std::ptrdiff_t>(share_count_);
-    const std::size_t slots = cross_pairs_.size();
-    share_measures_.assign(static_cast<std::size_t>(shares), StepMeasures{});
-    share_moved_.assign(static_cast<std::size_t>(shares), 0);
+    const auto shares = static_cast<std::ptrdiff_t>(shares_.count);
+    const std::size_t slots = shares_.cross_pairs.size();
+    shares_.measures.assign(static_cast<std::size_t>(shares), StepMeasures{});
+    shares_.moved.assign(static_cast<std::size_t>(shares), 0);
 #pragma omp parallel num_threads(threads)
     {
 #pragma omp for schedule(static)
@@ -371,8 +371,8 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
       // (implicit barrier: every crossing pair's slot is written)
 #pragma omp for schedule(static)
       for (std::ptrdiff_t t = 0; t < shares; ++t) {
-        const auto first = static_cast<std::size_t>(share_start_[t]), last = static_cast<std::size_t>(share_start_[t + 1]);
-        gather_incoming(static_cast<std::size_t>(incoming_start_[t]), static_cast<std::size_t>(incoming_start_[t + 1]));
+        const auto first = static_cast<std::size_t>(shares_.start[t]), last = static_cast<std::size_t>(shares_.start[t + 1]);
+        gather_incoming(static_cast<std::size_t>(shares_.incoming_start[t]), static_cast<std::size_t>(shares_.incoming_start[t + 1]));
         // The share's measures in locals, stored once: the shares' records
         // share cache lines, and storing them chunk by chunk made the
         // threads fight over those lines.
@@ -380,14 +380,14 @@ typename Simulation<dim>::StepMeasures Simulation<dim>::forces_and_integrate(boo
         bool moved = false;
         compute_pair_forces<PairPass::share_block>(
             static_cast<std::size_t>(as_i_start_[first]), static_cast<std::size_t>(as_i_start_[last]), last,
-            static_cast<std::size_t>(cross_start_[t]), integration(first, measures, moved));
-        share_measures_[static_cast<std::size_t>(t)] = measures;
-        share_moved_[static_cast<std::size_t>(t)] = moved;
+            static_cast<std::size_t>(shares_.cross_start[t]), integration(first, measures, moved));
+        shares_.measures[static_cast<std::size_t>(t)] = measures;
+        shares_.moved[static_cast<std::size_t>(t)] = moved;
       }
     }
-    for (std::size_t t = 0; t < share_measures_.size(); ++t) {  // in share order: ties go to the lowest index
-      const StepMeasures& local = share_measures_[t];
-      moved_far = moved_far || share_moved_[t] != 0;
+    for (std::size_t t = 0; t < shares_.measures.size(); ++t) {  // in share order: ties go to the lowest index
+      const StepMeasures& local = shares_.measures[t];
+      moved_far = moved_far || shares_.moved[t] != 0;
       m.max_rate = std::max(m.max_rate, local.max_rate);
       m.max_speed2 = std::max(m.max_speed2, local.max_speed2);
       m.max_moved2 = std::max(m.max_moved2, local.max_moved2);

@@ -89,27 +89,27 @@ void Simulation<dim>::rebuild_neighbours() {
     }
   }
 
-  share_count_ = 0;  // the gather index is built by the next step, from the contacts it starts with
-  position_at_build_.resize(x.size());
-  build_rounding_ = 0.0;
+  shares_.count = 0;  // the gather index is built by the next step, from the contacts it starts with
+  moves_.position_at_build.resize(x.size());
+  moves_.build_rounding = 0.0;
   double extent = 0.0;
   bool finite = true;
   for (std::size_t p = 0; p < x.size(); ++p) {
-    position_at_build_[p] = x[p].template cast<float>();
-    build_rounding_ = std::max(build_rounding_, (x[p] - position_at_build_[p].template cast<double>()).norm());
+    moves_.position_at_build[p] = x[p].template cast<float>();
+    moves_.build_rounding = std::max(moves_.build_rounding, (x[p] - moves_.position_at_build[p].template cast<double>()).norm());
     extent = std::max(extent, x[p].cwiseAbs().maxCoeff());
     finite = finite && x[p].allFinite();
   }
   // x + dt v rounds each coordinate by half an ulp of x: allow 8 ulps of the
   // farthest coordinate a particle can reach before the next build (the
   // extent, twice over, plus a skin) per step.
-  position_rounding_ =
+  moves_.position_rounding =
       8.0 * std::numeric_limits<double>::epsilon() * std::sqrt(double(dim)) * (2.0 * extent + settings_.skin);
   // (The last step's move is kept: the next steps move about as much.) A
   // position that is not finite is tested at once, and reported.
-  move_bound_ = finite ? build_rounding_ : std::numeric_limits<double>::infinity();
-  test_moves_ = !(move_bound_ + 2.0 * last_move_increment_ < move_limit());
-  wall_offset_since_build_.assign(walls_.size(), Vec::Zero());
+  moves_.bound = finite ? moves_.build_rounding : std::numeric_limits<double>::infinity();
+  moves_.test = !(moves_.bound + 2.0 * moves_.last_increment < move_limit());
+  moves_.wall_offset_since_build.assign(walls_.size(), Vec::Zero());
   rebuild_due_ = false;
 }
 
@@ -140,23 +140,23 @@ void Simulation<dim>::wrap_periodic_positions() {
 template <int dim>
 void Simulation<dim>::split_into_shares(std::size_t shares) {
   const std::size_t n = particles_.size();
-  particle_cost_.resize(n);
+  shares_.particle_cost.resize(n);
   double total = 0.0;
   for (std::size_t p = 0; p < n; ++p) {
     std::int64_t cost = 10 + 20 * static_cast<std::int64_t>(wall_start_[p + 1] - wall_start_[p]);
     for (auto k = static_cast<std::size_t>(as_i_start_[p]); k < static_cast<std::size_t>(as_i_start_[p + 1]); ++k) {
       cost += pair_touched_[k] != 0 ? 16 : 3;
     }
-    particle_cost_[p] = static_cast<double>(cost);
-    total += particle_cost_[p];
+    shares_.particle_cost[p] = static_cast<double>(cost);
+    total += shares_.particle_cost[p];
   }
-  share_start_.assign(shares + 1, static_cast<std::int32_t>(n));
-  share_start_[0] = 0;
+  shares_.start.assign(shares + 1, static_cast<std::int32_t>(n));
+  shares_.start[0] = 0;
   double done = 0.0;
   for (std::size_t p = 0, t = 0; p < n; ++p) {  // t: the share p falls in
-    done += particle_cost_[p];
+    done += shares_.particle_cost[p];
     while (t + 1 < shares && done * static_cast<double>(shares) >= total * static_cast<double>(t + 1)) {
-      share_start_[++t] = static_cast<std::int32_t>(p + 1);
+      shares_.start[++t] = static_cast<std::int32_t>(p + 1);
     }
   }
 }
@@ -180,51 +180,51 @@ void Simulation<dim>::build_gather_index() {
   }
 
   const auto shares = static_cast<std::size_t>(share_count_for(settings_.threads));
-  share_count_ = static_cast<int>(shares);
+  shares_.count = static_cast<int>(shares);
   split_into_shares(shares);
-  cross_pairs_.clear();
-  incoming_.clear();
-  cross_start_.assign(shares + 1, 0);
-  incoming_start_.assign(shares + 1, 0);
+  shares_.cross_pairs.clear();
+  shares_.incoming.clear();
+  shares_.cross_start.assign(shares + 1, 0);
+  shares_.incoming_start.assign(shares + 1, 0);
   if (shares > 1) {
     std::size_t share_of_j = 0;
     for (std::size_t t = 0; t < shares; ++t) {
-      const auto end = static_cast<std::size_t>(share_start_[t + 1]);
-      for (auto k = static_cast<std::size_t>(as_i_start_[static_cast<std::size_t>(share_start_[t])]);
+      const auto end = static_cast<std::size_t>(shares_.start[t + 1]);
+      for (auto k = static_cast<std::size_t>(as_i_start_[static_cast<std::size_t>(shares_.start[t])]);
            k < static_cast<std::size_t>(as_i_start_[end]); ++k) {
         const auto j = static_cast<std::size_t>(pairs_[k].j);
         if (j < end) continue;
         share_of_j = t + 1;
-        while (j >= static_cast<std::size_t>(share_start_[share_of_j + 1])) ++share_of_j;
-        ++incoming_start_[share_of_j + 1];
-        incoming_.push_back({static_cast<std::int32_t>(j), static_cast<std::int32_t>(cross_pairs_.size())});
-        cross_pairs_.push_back(static_cast<std::int32_t>(k));
+        while (j >= static_cast<std::size_t>(shares_.start[share_of_j + 1])) ++share_of_j;
+        ++shares_.incoming_start[share_of_j + 1];
+        shares_.incoming.push_back({static_cast<std::int32_t>(j), static_cast<std::int32_t>(shares_.cross_pairs.size())});
+        shares_.cross_pairs.push_back(static_cast<std::int32_t>(k));
       }
-      cross_start_[t + 1] = static_cast<std::int32_t>(cross_pairs_.size());
+      shares_.cross_start[t + 1] = static_cast<std::int32_t>(shares_.cross_pairs.size());
     }
-    for (std::size_t t = 0; t < shares; ++t) incoming_start_[t + 1] += incoming_start_[t];
+    for (std::size_t t = 0; t < shares; ++t) shares_.incoming_start[t + 1] += shares_.incoming_start[t];
     // By j, then by slot (= list order = ascending i): the order the serial loop adds them in.
-    std::sort(incoming_.begin(), incoming_.end(),
+    std::sort(shares_.incoming.begin(), shares_.incoming.end(),
               [](const Incoming& a, const Incoming& b) { return a.particle < b.particle || (a.particle == b.particle && a.slot < b.slot); });
   }
-  pair_results_.resize(cross_pairs_.size());
+  shares_.pair_results.resize(shares_.cross_pairs.size());
 }
 
 // After a step: the bound on every particle's move since the list build (see
-// move_bound_), and whether the next step tests the moves. Where the bound
+// moves_.bound), and whether the next step tests the moves. Where the bound
 // passed the limit in a step that did not test, the moves are tested here, so
 // that no step that moved a particle half a skin goes unseen.
 template <int dim>
 void Simulation<dim>::bound_the_moves(const StepMeasures& m) {
   const double limit = move_limit();
-  last_move_increment_ = dt_ * std::sqrt(m.max_speed2) * (1.0 + 1e-12) + position_rounding_;
-  if (test_moves_) {
-    move_bound_ = std::sqrt(m.max_moved2) * (1.0 + 1e-12);
+  moves_.last_increment = dt_ * std::sqrt(m.max_speed2) * (1.0 + 1e-12) + moves_.position_rounding;
+  if (moves_.test) {
+    moves_.bound = std::sqrt(m.max_moved2) * (1.0 + 1e-12);
   } else {
-    move_bound_ = (move_bound_ + last_move_increment_) * (1.0 + 4.0 * std::numeric_limits<double>::epsilon());
-    if (!(move_bound_ < limit)) test_moves_now();
+    moves_.bound = (moves_.bound + moves_.last_increment) * (1.0 + 4.0 * std::numeric_limits<double>::epsilon());
+    if (!(moves_.bound < limit)) test_moves_now();
   }
-  test_moves_ = !(move_bound_ + 2.0 * last_move_increment_ < limit);
+  moves_.test = !(moves_.bound + 2.0 * moves_.last_increment < limit);
 }
 
 template <int dim>
@@ -234,16 +234,16 @@ void Simulation<dim>::test_moves_now() {
   double max_moved2 = 0.0;
   bool moved_far = false;
   for (std::size_t p = 0; p < x.size(); ++p) {
-    const double moved2 = (x[p] - position_at_build_[p].template cast<double>()).squaredNorm();
+    const double moved2 = (x[p] - moves_.position_at_build[p].template cast<double>()).squaredNorm();
     moved_far |= !(moved2 <= limit2);
     max_moved2 = std::max(max_moved2, moved2);
   }
   moved_far_ = moved_far_ || moved_far;
-  move_bound_ = std::sqrt(max_moved2) * (1.0 + 1e-12);
+  moves_.bound = std::sqrt(max_moved2) * (1.0 + 1e-12);
 }
 
 // Reorders the particles by their neighbour cells (SpatialSort, in
-// cell_order_), carries the contact histories over to the new indices, and
+// sorting_.cell_order), carries the contact histories over to the new indices, and
 // rebuilds the lists. The order depends on the positions and the current order
 // only, so a run restored from a checkpoint sorts as the run that wrote it.
 template <int dim>
@@ -251,27 +251,27 @@ void Simulation<dim>::sort_particles() {
   const std::size_t n = particles_.size();
   if (n < 2) return;
   const double r_max = *std::max_element(particles_.radius.begin(), particles_.radius.end());
-  const std::vector<std::int32_t>& order = spatial_sort_.order(particles_.position, 2.0 * r_max + settings_.skin, cell_order_);
-  new_index_.resize(n);
+  const std::vector<std::int32_t>& order = sorting_.sort.order(particles_.position, 2.0 * r_max + settings_.skin, sorting_.cell_order);
+  sorting_.new_index.resize(n);
   bool identity = true;
   for (std::size_t k = 0; k < n; ++k) {
-    new_index_[static_cast<std::size_t>(order[k])] = static_cast<std::int32_t>(k);
+    sorting_.new_index[static_cast<std::size_t>(order[k])] = static_cast<std::int32_t>(k);
     identity = identity && order[k] == static_cast<std::int32_t>(k);
   }
   if (identity) return;
   using Sort = SpatialSort<dim>;
   Particles<dim>& p = particles_;
-  Sort::permute(p.position, order, scratch_vec_);
-  Sort::permute(p.velocity, order, scratch_vec_);
+  Sort::permute(p.position, order, sorting_.scratch_vec);
+  Sort::permute(p.velocity, order, sorting_.scratch_vec);
   if constexpr (dim == 3) {  // a spin is a vector
-    Sort::permute(p.spin, order, scratch_vec_);
+    Sort::permute(p.spin, order, sorting_.scratch_vec);
   } else {
-    Sort::permute(p.spin, order, scratch_double_);
+    Sort::permute(p.spin, order, sorting_.scratch_double);
   }
-  Sort::permute(p.radius, order, scratch_double_);
-  Sort::permute(p.mass, order, scratch_double_);
-  Sort::permute(p.inertia, order, scratch_double_);
-  Sort::permute(p.id, order, scratch_id_);
+  Sort::permute(p.radius, order, sorting_.scratch_double);
+  Sort::permute(p.mass, order, sorting_.scratch_double);
+  Sort::permute(p.inertia, order, sorting_.scratch_double);
+  Sort::permute(p.id, order, sorting_.scratch_id);
   derive_particle_constants();  // in the new order, as restore() computes them
 
   // Histories to the new indices, i < j (the shear force is stored on i), in
@@ -281,7 +281,7 @@ void Simulation<dim>::sort_particles() {
   std::size_t kept = 0;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     if (pair_touched_[k] == 0) continue;
-    PairEntry c{new_index_[static_cast<std::size_t>(pairs_[k].i)], new_index_[static_cast<std::size_t>(pairs_[k].j)]};
+    PairEntry c{sorting_.new_index[static_cast<std::size_t>(pairs_[k].i)], sorting_.new_index[static_cast<std::size_t>(pairs_[k].j)]};
     ContactHistory<dim> h = pair_histories_[k];
     if (c.i > c.j) {
       std::swap(c.i, c.j);
@@ -302,7 +302,7 @@ void Simulation<dim>::sort_particles() {
   });
   permute_in_place(pair_order_, pairs_, pair_histories_);
   std::erase_if(wall_contacts_, [](const WallContact<dim>& c) { return c.normal_force < 0.0; });
-  for (WallContact<dim>& c : wall_contacts_) c.particle = new_index_[static_cast<std::size_t>(c.particle)];
+  for (WallContact<dim>& c : wall_contacts_) c.particle = sorting_.new_index[static_cast<std::size_t>(c.particle)];
   std::sort(wall_contacts_.begin(), wall_contacts_.end(), [](const WallContact<dim>& a, const WallContact<dim>& b) {
     return a.particle < b.particle || (a.particle == b.particle && a.wall < b.wall);
   });
@@ -312,7 +312,7 @@ void Simulation<dim>::sort_particles() {
 template <int dim>
 void Simulation<dim>::set_sort_interval(long cycles) {
   if (cycles < 0) throw std::runtime_error("the sort interval must not be negative (0: never sort).");
-  sort_interval_ = cycles;
+  sorting_.interval = cycles;
 }
 
 template void Simulation<2>::rebuild_neighbours();

@@ -74,7 +74,7 @@ template <int dim>
 double Simulation<dim>::critical_time_step() const {
   // Geometry only: which pairs and walls touch now, and their stiffness sums.
   // hertz_mindlin laws add none (max_stiffness() = ks = 0): every particle
-  // counts with its Rayleigh step (free_step_rate_).
+  // counts with its Rayleigh step (constants_.free_step_rate).
   std::vector<Eigen::Array2d> k(particles_.size(), Eigen::Array2d::Zero());
   const auto& x = particles_.position;
   const auto& radius = particles_.radius;
@@ -92,8 +92,8 @@ double Simulation<dim>::critical_time_step() const {
   }
   double max_rate = 0.0;
   for (std::size_t p = 0; p < particles_.size(); ++p) {
-    max_rate = std::max(max_rate, k[p][0] > 0.0 ? contact_rate(k[p], inverse_mass_[p], inverse_inertia_[p], radius[p])
-                                                : free_step_rate_[p]);
+    max_rate = std::max(max_rate, k[p][0] > 0.0 ? contact_rate(k[p], constants_.inverse_mass[p], constants_.inverse_inertia[p], radius[p])
+                                                : constants_.free_step_rate[p]);
   }
   return std::sqrt(1.0 / max_rate);
 }
