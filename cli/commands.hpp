@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "geometry/study_file.hpp"
+#include "pipeline/shell.hpp"
 #include "pipeline/stages.hpp"
 
 namespace diefill::cli {
@@ -37,9 +38,7 @@ CLI::Validator positive_number();
 // A run stopped by SIGINT or SIGTERM: main prints it and exits 130.
 using pipeline::Interrupted;
 
-// `word` as a POSIX shell reads it back: as it is when it holds only
-// [A-Za-z0-9_./=:,+@%-], else in single quotes (a quote in it as '\'').
-std::string shell_word(const std::string& word);
+using pipeline::shell_word;  // pipeline/shell.hpp
 
 Command add_check_command(CLI::App& app);
 Command add_calibrate_command(CLI::App& app);
