@@ -32,7 +32,6 @@ struct Dimension<2> {
   // r x f, the z component.
   static Spin moment(const Vec& r, const Vec& f) { return r.x() * f.y() - r.y() * f.x(); }
   static double squared_norm(Spin omega) { return omega * omega; }
-  static double abs_sum(Spin s) { return std::abs(s); }
   static bool finite(Spin s) { return std::isfinite(s); }
   // PFC local damping per degree of freedom: -alpha |F| sign(v).
   static Spin local_damping(Spin torque, Spin omega, double alpha) {
@@ -63,7 +62,6 @@ struct Dimension<3> {
   static Vec spin_cross(const Spin& omega, const Vec& r) { return omega.cross(r); }
   static Spin moment(const Vec& r, const Vec& f) { return r.cross(f); }
   static double squared_norm(const Spin& omega) { return omega.squaredNorm(); }
-  static double abs_sum(const Spin& s) { return s.cwiseAbs().sum(); }
   static bool finite(const Spin& s) { return s.allFinite(); }
   static Spin local_damping(const Spin& torque, const Spin& omega, double alpha) {
     return -alpha * torque.cwiseAbs().cwiseProduct(omega.cwiseSign());
