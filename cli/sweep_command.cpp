@@ -21,6 +21,7 @@
 #include "cli/commands.hpp"
 #include "cli/data_dir.hpp"
 #include "io/atomic_write.hpp"
+#include "io/stop_request.hpp"
 #include "pipeline/json_file.hpp"
 #include "pipeline/process_pool.hpp"
 #include "pipeline/shell.hpp"
@@ -160,8 +161,16 @@ Command add_sweep_command(CLI::App& app) {
               fmt::format("--jobs {}: give the number of points to run at a time, 1 or more.", o.jobs));
         if (o.threads < 1) throw std::runtime_error(fmt::format("--threads {}: give 1 or more.", o.threads));
         const auto start = Clock::now();
+        // SIGINT and SIGTERM from here on stop the sweep cleanly: while planning,
+        // nothing runs; while running, every point is asked to stop; while
+        // collecting, the table is finished. Each ends with exit 130.
+        const io::StopRequests stop_requests;
         const SweepPlan s = pipeline::plan_sweep(
             o.file, o.assignments, o.dem_only ? pipeline::SweepMode::dem : pipeline::SweepMode::study, o.out);
+        if (io::stop_requested()) {
+          fmt::print("Sweep {} interrupted while it was planned; nothing ran.\n", s.name);
+          return 130;
+        }
         const SweepPoint* only = o.point.empty() ? nullptr : &s.point(o.point);
         prepare_folder(s.layout.root());
         io::write_file_atomically(s.layout.points_table(), s.points_csv());
@@ -186,8 +195,8 @@ Command add_sweep_command(CLI::App& app) {
           for (const SweepPoint& p : s.points) all.push_back(&p);
           counts = pipeline::run_sweep_points(s, all, run);
         }
-        const bool interrupted = counts.stop_signal != 0;
         const bool plotted = collect(s, o);
+        const bool interrupted = counts.stop_signal != 0 || io::stop_requested() != 0;
         if (interrupted) {
           fmt::print("Sweep {} interrupted; run the same command again to go on (finished points are kept).\n", s.name);
           return 130;

@@ -33,12 +33,12 @@ CfdSettings read_cfd(StudySection s, const Die& die) {
   c.viscosity = s.number("viscosity", c.viscosity, positive, "a dynamic viscosity > 0 in Pa s");
   // Unset: measured by diefill calibrate on the study's powder.
   const auto fraction = [](double v) { return v > 0.0 && v < 1.0; };
-  if (s.has("alpha_max")) c.alpha_max = {s.number("alpha_max", 0.0, fraction, "a packing fraction in (0, 1)"), "study file"};
+  if (s.has("alpha_max")) c.alpha_max = {s.number("alpha_max", std::nullopt, fraction, "a packing fraction in (0, 1)"), "study file"};
   if (s.has("bulk_packing")) {
-    c.bulk_packing = {s.number("bulk_packing", 0.0, fraction, "a packing fraction in (0, 1)"), "study file"};
+    c.bulk_packing = {s.number("bulk_packing", std::nullopt, fraction, "a packing fraction in (0, 1)"), "study file"};
   }
   if (s.has("friction_angle")) {
-    c.friction_angle = {s.number("friction_angle", 0.0, [](double v) { return v >= 0.0 && v < 90.0; },
+    c.friction_angle = {s.number("friction_angle", std::nullopt, [](double v) { return v >= 0.0 && v < 90.0; },
                                  "an angle in [0, 90) degrees"),
                         "study file"};
   }
@@ -46,16 +46,16 @@ CfdSettings read_cfd(StudySection s, const Die& die) {
                          "a time step in seconds, 0 (adaptive, limited by max_courant) or fixed in (0, end_time]");
   c.rheology = s.choice("rheology", c.rheology, {"newtonian", "herschel_bulkley"});
   if (s.has("yield_stress")) {
-    c.yield_stress = {s.number("yield_stress", 0.0, non_negative, "a yield stress >= 0 in Pa"), "study file"};
+    c.yield_stress = {s.number("yield_stress", std::nullopt, non_negative, "a yield stress >= 0 in Pa"), "study file"};
   }
   c.flow_index = s.number("flow_index", c.flow_index, [](double v) { return v > 0.0 && v <= 2.0; },
                           "a power-law index in (0, 2]");
   c.mixing_end_time = s.number("mixing_end_time", c.mixing_end_time, positive, "a simulated time > 0 in seconds");
   c.stop_at_rest = s.boolean("stop_at_rest", c.stop_at_rest);
-  if (s.has("rest_speed")) c.rest_speed = s.number("rest_speed", 0.0, positive, "an rms powder speed > 0 in m/s");
+  if (s.has("rest_speed")) c.rest_speed = s.number("rest_speed", std::nullopt, positive, "an rms powder speed > 0 in m/s");
   c.rest_window = s.number("rest_window", c.rest_window, positive, "a time > 0 in seconds to average the powder's speed over");
   if (s.has("rest_after")) {
-    c.rest_after = s.number("rest_after", 0.0, [&](double v) { return v >= 0.0 && v < c.end_time; },
+    c.rest_after = s.number("rest_after", std::nullopt, [&](double v) { return v >= 0.0 && v < c.end_time; },
                             "a time >= 0 and below end_time in seconds");
   }
   if (s.has("fill_region")) {

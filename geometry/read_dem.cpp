@@ -124,7 +124,7 @@ DemSettings read_dem(StudySection s, const Powder& powder, const Die& die) {
                                                 "a wall-clock time > 0 in seconds between checkpoints");
     d.output.vtk = o.boolean("vtk", d.output.vtk);
     d.output.wall_force_interval =
-        o.integer("wall_force_interval", 100, 1, 1'000'000'000L, "a number of cycles >= 1 between wall force samples");
+        o.integer("wall_force_interval", d.output.wall_force_interval, 1, 1'000'000'000L, "a number of cycles >= 1 between wall force samples");
     o.finish();
   }
   d.walls = read_wall_sets(s.section("walls"));

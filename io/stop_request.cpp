@@ -33,6 +33,7 @@ StopRequests::~StopRequests() {
   if (--holders == 0) {
     std::signal(SIGINT, previous_int);
     std::signal(SIGTERM, previous_term);
+    requested = 0;  // the request was this holder's: nothing later reads it as its own
   }
 }
 

@@ -15,7 +15,8 @@ class StopRequests {
 };
 
 // The signal (SIGINT, SIGTERM) that asked to stop since the outermost holder
-// began, or 0. Async-signal-safe to set, read from any thread.
+// began, or 0 (always 0 while no holder exists). Async-signal-safe to set, read
+// from any thread.
 int stop_requested();
 
 }  // namespace diefill::io

@@ -26,8 +26,11 @@ struct ChildEnd {
 // k's command just before it starts, ended(k, end) is called as each ends (in
 // the order they end). Returns the signal that stopped the run (then tasks not
 // started were skipped, and the running ones got SIGTERM and were waited for),
-// or 0. Throws when a child cannot be started (fork failed, the log cannot be
-// written); children already running are waited for first.
+// or 0. When a task cannot start (start throws, fork fails, the log cannot be
+// written) or ended throws, no further task starts, the error is printed, the
+// running children are waited for, and then it is thrown (unless a stop was
+// asked for meanwhile: the signal is returned). Only this pool's children are
+// waited for.
 int run_processes(std::size_t count, int jobs, const std::function<ChildCommand(std::size_t)>& start,
                   const std::function<void(std::size_t, const ChildEnd&)>& ended);
 

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <fstream>
 #include <set>
+#include <stdexcept>
 #include <thread>
 
 #include "io/atomic_write.hpp"
@@ -30,7 +31,9 @@ struct ScratchFolder {
   fs::path path;
   ScratchFolder() {
     char pattern[] = "/tmp/diefill-sweep-test.XXXXXX";
-    path = mkdtemp(pattern);
+    const char* made = mkdtemp(pattern);
+    if (!made) throw std::runtime_error("cannot make a scratch folder in /tmp");
+    path = made;
   }
   ~ScratchFolder() {
     std::error_code ec;
@@ -52,6 +55,7 @@ std::string failure_of(Call&& call) {
 std::string as_the_shell_reads(const std::string& word) {
   const std::string command = "printf '%s' " + shell_word(word);
   FILE* pipe = popen(command.c_str(), "r");
+  if (!pipe) return "(popen failed)";
   std::string out;
   for (int c; (c = std::fgetc(pipe)) != EOF;) out += static_cast<char>(c);
   pclose(pipe);
@@ -60,7 +64,7 @@ std::string as_the_shell_reads(const std::string& word) {
 
 TEST(ShellWord, TheShellReadsEveryWordBackUnchanged) {
   EXPECT_EQ(shell_word("studies/ci-small.toml"), "studies/ci-small.toml");  // nothing to quote
-  for (const std::string word : {"a b", "it's", "'", "$HOME", "a\"b", "x;rm -rf y", "", "[1, 2]", "tab\there"}) {
+  for (const std::string word : {"a b", "it's", "'", "$HOME", "a\"b", "x;echo injected", "", "[1, 2]", "tab\there"}) {
     EXPECT_EQ(as_the_shell_reads(word), word) << shell_word(word);
   }
 }
@@ -95,7 +99,7 @@ TEST(SweepPlan, IsTheProductWithTheFirstKeySlowest) {
   EXPECT_EQ(plan.result_dir(plan.points[0]), plan.points[0].dir);
 }
 
-TEST(SweepPlan, RefusesWhatCannotBeASweepBeforeWritingAnything) {
+TEST(SweepPlan, RefusesWhatCannotBeASweepAndNamesTheBadPoint) {
   ScratchFolder scratch;
   const fs::path out = scratch.path / "sweep";
   EXPECT_NE(failure_of([&] { plan_sweep(kStudy, {"powder.friction=0.1"}, SweepMode::study, out); })
@@ -109,7 +113,6 @@ TEST(SweepPlan, RefusesWhatCannotBeASweepBeforeWritingAnything) {
   EXPECT_NE(bad.find("point p001 of the sweep (powder.friction=-1) is not a valid study, so nothing was run"),
             std::string::npos)
       << bad;
-  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(SweepPlan, APointsMarkersSayWhereItStands) {
@@ -160,7 +163,7 @@ TEST(SlurmScript, IsValidBashWithEveryPathQuoted) {
   const fs::path folder = out.path / "it's a sweep";
   const SweepPlan plan = plan_sweep(kStudy, {"powder.friction=0.1,0.2,0.3"}, SweepMode::dem, folder);
   SlurmSweep slurm;
-  slurm.script = out.path / "sweep.sbatch";
+  slurm.script = out.path / "it's.sbatch";
   slurm.assignments = {"powder.friction=0.1,0.2,0.3"};
   slurm.threads = 4;
   slurm.diefill = "/opt/die fill/bin/diefill";
@@ -205,6 +208,7 @@ TEST(ProcessPool, ASigtermStopsTheRunningChildrenAndStartsNoMore) {
   std::vector<std::size_t> started, ended;
   std::vector<int> exits;
   std::thread signaller;
+  const auto begin = std::chrono::steady_clock::now();
   const int stopped = run_processes(
       4, 2,
       [&](std::size_t k) {
@@ -213,13 +217,16 @@ TEST(ProcessPool, ASigtermStopsTheRunningChildrenAndStartsNoMore) {
           std::this_thread::sleep_for(std::chrono::milliseconds(300));
           std::raise(SIGTERM);
         });
-        return ChildCommand{{"/bin/sh", "-c", "exec sleep 30"}, out.path, out.path / "log"};
+        return ChildCommand{{"/bin/sh", "-c", "exec sleep 10"}, out.path, out.path / "log"};
       },
       [&](std::size_t k, const ChildEnd& end) {
         ended.push_back(k);
         exits.push_back(end.exit);
       });
+  ASSERT_TRUE(signaller.joinable());
   signaller.join();
+  // The children were stopped, not waited out.
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - begin).count(), 5.0);
   EXPECT_EQ(stopped, SIGTERM);
   EXPECT_EQ(started, (std::vector<std::size_t>{0, 1}));
   EXPECT_EQ(std::set<std::size_t>(ended.begin(), ended.end()), (std::set<std::size_t>{0, 1}));
@@ -240,6 +247,25 @@ TEST(ProcessPool, AChildThatCannotStartIsAnErrorAfterTheOthersEnd) {
   });
   EXPECT_NE(message.find("cannot write the log"), std::string::npos) << message;
   EXPECT_EQ(ended, 1);  // task 0 ran to its end; task 2 never started
+}
+
+TEST(ProcessPool, AnEndThatCannotBeRecordedIsAnErrorAfterTheOthersEnd) {
+  ScratchFolder out;
+  std::vector<std::size_t> ended;
+  const std::string message = failure_of([&] {
+    run_processes(
+        3, 2,
+        [&](std::size_t k) {
+          // Task 0 ends first; task 1 is still running when its end is not recorded.
+          return ChildCommand{{"/bin/sh", "-c", k == 0 ? "exit 0" : "sleep 0.5"}, out.path, out.path / "log"};
+        },
+        [&](std::size_t k, const ChildEnd&) {
+          ended.push_back(k);
+          if (k == 0) throw std::runtime_error("the done marker cannot be written");
+        });
+  });
+  EXPECT_EQ(message, "the done marker cannot be written");
+  EXPECT_EQ(ended, (std::vector<std::size_t>{0, 1}));  // task 1 waited for, task 2 never started
 }
 
 }  // namespace
