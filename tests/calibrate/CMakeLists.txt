@@ -6,4 +6,4 @@ add_executable(calibrate_tests calibration_test.cpp)
 target_link_libraries(calibrate_tests PRIVATE diefill::calibrate diefill::cfd_cases diefill::geometry
                       nlohmann_json::nlohmann_json GTest::gtest_main diefill_warnings)
 target_compile_definitions(calibrate_tests PRIVATE DIEFILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(calibrate_tests TEST_PREFIX "calibrate." PROPERTIES LABELS "physics" TIMEOUT 600)
+gtest_discover_tests(calibrate_tests TEST_PREFIX "calibrate." PROPERTIES COST 80 LABELS "physics" TIMEOUT 600)

@@ -15,7 +15,7 @@ set_tests_properties(cli.cfd PROPERTIES LABELS "e2e")
 # interfoam on 2 processes).
 add_test(NAME cfd.run_ci_small
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/run_ci_small.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR} ${DIEFILL_CFD_RUNS})
-set_tests_properties(cfd.run_ci_small PROPERTIES LABELS "openfoam;e2e" TIMEOUT 600 SKIP_RETURN_CODE 77
+set_tests_properties(cfd.run_ci_small PROPERTIES COST 60 LABELS "openfoam;e2e" TIMEOUT 600 SKIP_RETURN_CODE 77
                      FIXTURES_SETUP cfd_ci_small RUN_SERIAL TRUE)
 
 add_test(NAME cfd.broken_case_fails

@@ -19,4 +19,4 @@ add_executable(compare_kinetic_statics_tests kinetic_statics_test.cpp)
 target_link_libraries(compare_kinetic_statics_tests PRIVATE diefill::compare diefill::cfd_cases diefill::geometry
                       GTest::gtest_main diefill_warnings)
 target_compile_definitions(compare_kinetic_statics_tests PRIVATE DIEFILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(compare_kinetic_statics_tests TEST_PREFIX "compare." PROPERTIES LABELS "openfoam" TIMEOUT 300)
+gtest_discover_tests(compare_kinetic_statics_tests TEST_PREFIX "compare." PROPERTIES COST 70 LABELS "openfoam" TIMEOUT 300)

@@ -8,4 +8,4 @@ set_tests_properties(regression.dem PROPERTIES LABELS "regression" TIMEOUT 300)
 add_test(NAME regression.cfd
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression.py $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR}
                  --case cfd-interfoam)
-set_tests_properties(regression.cfd PROPERTIES LABELS "regression;openfoam" TIMEOUT 600 SKIP_RETURN_CODE 77)
+set_tests_properties(regression.cfd PROPERTIES COST 45 LABELS "regression;openfoam" TIMEOUT 600 SKIP_RETURN_CODE 77)
