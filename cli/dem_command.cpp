@@ -67,8 +67,12 @@ Command add_dem_command(CLI::App& app) {
                          resume_command(*options));
               return 130;
             }
-            fmt::print("DEM {}: {} particles, {} cycles, t = {:.4g} s, ended by {}; {:.2f} s wall, {:.3g} particle-steps/s\n",
-                       study.name, s.particles, s.cycles, s.time, s.end_reason, s.wall_seconds,
+            const std::string departed =
+                s.departed == 0 ? ""
+                                : fmt::format(" ({} left through open edges, {:.4g} kg{})", s.departed, s.mass_departed,
+                                              study.die.is_3d() ? "" : "/m");
+            fmt::print("DEM {}: {} particles{}, {} cycles, t = {:.4g} s, ended by {}; {:.2f} s wall, {:.3g} particle-steps/s\n",
+                       study.name, s.particles, departed, s.cycles, s.time, s.end_reason, s.wall_seconds,
                        s.particle_steps_per_second);
             fmt::print("Output: {} ({} frames; ParaView: {}/vtk/particles.pvd)\n", run.out_dir.string(), s.frames,
                        run.out_dir.string());

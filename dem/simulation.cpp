@@ -28,6 +28,7 @@ const char* to_string(EndReason reason) {
     case EndReason::cycles: return "cycle limit reached";
     case EndReason::time: return "time limit reached";
     case EndReason::equilibrium: return "equilibrium reached";
+    case EndReason::emptied: return "every particle left";
   }
   return "?";
 }
@@ -102,7 +103,11 @@ Simulation<dim>::Simulation(std::vector<Wall<dim>> walls, Particles<dim> particl
   place_wall_sets(time_);
   wrap_periodic_positions();
   rebuild_neighbours();
-  check_leaks(true);
+  if (const std::vector<std::size_t> outside = check_leaks(true); !outside.empty()) {
+    const Vec& x = particles_.position[outside.front()];
+    throw std::runtime_error(fmt::format("particle {} starts outside the die, at ({:.6g}, {:.6g}): place the powder "
+                                         "inside the outline.", particles_.id[outside.front()], x[0], x[1]));
+  }
   dt_ = settings_.time_step.fixed_cycles > 0 ? settings_.time_step.fixed
                                              : settings_.time_step.safety * critical_time_step();
   // The first cycle's contacts take the particles' velocities as v(t - dt/2):
@@ -258,8 +263,10 @@ void Simulation<dim>::step() {
   }
   if (moved_far_ || appeared_or_vanished) rebuild_due_ = true;
 
-  check_leaks(moved_far_);
+  // The balance is of this cycle's force pass, the leaving particles with it.
+  const std::vector<std::size_t> leaving = check_leaks(moved_far_);
   if (measure) measure_balance();
+  remove_particles(leaving);
   update_end_reason();
 }
 

@@ -12,7 +12,8 @@
 //   4. walls move (a wall set's velocity becomes its displacement over this
 //      step over dt: the next cycle's contacts see it at the particles' time
 //      level, t + dt/2); time and cycle advance; the next step is chosen;
-//   5. leak check; end criteria.
+//   5. leak check (a particle whose centre left through an open edge is
+//      removed, one through a wall or vent stops the run); end criteria.
 
 #include <cmath>
 #include <cstdint>
@@ -71,7 +72,8 @@ class Simulation {
   // walls or periodic along z (die.front_back).
   explicit Simulation(const Study& study);
   // Explicit parts, for tests and tools. With an outline, particles that leave
-  // it stop the run; without one, nothing is checked.
+  // it through an open edge are removed, through a wall or vent stop the run;
+  // without one, nothing is checked.
   Simulation(std::vector<Wall<dim>> walls, Particles<dim> particles, SimulationSettings<dim> settings,
              std::optional<geometry::Outline> outline = std::nullopt);
 
@@ -96,7 +98,10 @@ class Simulation {
   const Balance& balance() const { return balance_; }
   // Translational plus rotational, from the half-step velocities.
   double kinetic_energy() const;
+  // The particles in the die now (those that left are gone from it).
   const Particles<dim>& particles() const { return particles_; }
+  // The particles that left through open edges, in the order they left.
+  const std::vector<Departure>& departures() const { return departures_; }
   const std::vector<Wall<dim>>& walls() const { return walls_; }
   const SimulationSettings<dim>& settings() const { return settings_; }
   // Touching contacts (geometry from the current positions, forces from the
@@ -189,7 +194,20 @@ class Simulation {
   template <typename Law>
   StepMeasures forces_and_integrate_with(const ContactLaws<Law>& laws, bool measure);
   void sort_particles();
-  void check_leaks(bool full) const;
+  // The contact histories carried to new particle indices (new_index[old],
+  // -1 for a particle that is gone), in (i, j) and (particle, wall) order;
+  // the lists must be rebuilt after it.
+  void renumber_contacts(const std::vector<std::int32_t>& new_index);
+  // The particles whose centres left the outline through an open edge (every
+  // particle when `full`, else the candidates near an edge), in index order;
+  // throws through report_escape for one that left through a wall or vent, or
+  // whose state is not finite.
+  std::vector<std::size_t> check_leaks(bool full) const;
+  // The outline edge nearest to particle p (in the outline's frame).
+  const geometry::Edge* nearest_edge(std::size_t p) const;
+  // Removes the leaving particles (in index order), keeping the others' order,
+  // and records their departures.
+  void remove_particles(const std::vector<std::size_t>& leaving);
   bool state_is_finite(std::size_t p) const {
     return particles_.position[p].allFinite() && particles_.velocity[p].allFinite() &&
            Dimension<dim>::finite(particles_.spin[p]);
@@ -337,6 +355,7 @@ class Simulation {
   EndReason end_reason_ = EndReason::running;
   Balance balance_;
   double weight_held_since_ = -1.0;  // SimulationState::weight_held_since
+  std::vector<Departure> departures_;
 };
 
 extern template class Simulation<2>;

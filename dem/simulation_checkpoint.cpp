@@ -31,6 +31,7 @@ SimulationState<dim> Simulation<dim>::snapshot() const {
   state.dt = dt_;
   state.end_reason = end_reason_;
   state.weight_held_since = weight_held_since_;
+  state.departures = departures_;
   // The restored run builds its lists from these positions; so does this one.
   rebuild_due_ = true;
   return state;
@@ -59,6 +60,7 @@ void Simulation<dim>::restore(const SimulationState<dim>& state) {
   // spans checks, and goes on from where the checkpoint left it.
   balance_ = Balance{};
   weight_held_since_ = state.weight_held_since;
+  departures_ = state.departures;
   validate();
   for (std::size_t p = 0; p < particles_.size(); ++p) {
     if (!state_is_finite(p)) {

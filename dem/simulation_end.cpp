@@ -74,7 +74,9 @@ template <int dim>
 void Simulation<dim>::reconsider_end() {
   end_reason_ = EndReason::running;
   const DemEnd& end = settings_.end;
-  if (end.cycles > 0 && cycle_ >= end.cycles) {
+  if (particles_.size() == 0 && !departures_.empty()) {
+    end_reason_ = EndReason::emptied;  // nothing left to go on with
+  } else if (end.cycles > 0 && cycle_ >= end.cycles) {
     end_reason_ = EndReason::cycles;
   } else if (end.time > 0.0 && time_ + 1e-6 * dt_ >= end.time) {
     end_reason_ = EndReason::time;
@@ -93,7 +95,9 @@ void Simulation<dim>::update_end_reason() {
                        b.max_force_ratio < end.max_force_ratio && b.kinetic_ratio < end.kinetic_ratio &&
                        weight_carried;
   // Not at rest while a wall set still has a motion, an appearance or a vanishing ahead.
-  if (end.equilibrium && time_ >= quiet_after_ && at_rest) {
+  if (particles_.size() == 0 && !departures_.empty()) {
+    end_reason_ = EndReason::emptied;
+  } else if (end.equilibrium && time_ >= quiet_after_ && at_rest) {
     end_reason_ = EndReason::equilibrium;
   } else if (end.cycles > 0 && cycle_ >= end.cycles) {
     end_reason_ = EndReason::cycles;

@@ -1,5 +1,5 @@
-// Leak detection: particles that left the outline through a wall, a vent or an
-// open edge, and the message that stops the run. Members of Simulation (simulation.hpp).
+// Leaks: particles that left the outline through an open edge (removed, their
+// departures kept) or through a wall or vent (the message that stops the run). Members of Simulation (simulation.hpp).
 #include "dem/simulation.hpp"
 
 #include <fmt/format.h>
@@ -11,24 +11,90 @@
 namespace diefill::dem {
 
 template <int dim>
-void Simulation<dim>::check_leaks(bool full) const {
+std::vector<std::size_t> Simulation<dim>::check_leaks(bool full) const {
+  std::vector<std::size_t> leaving;
+  // Outside the outline: through an open edge it leaves the die; through a
+  // wall or a vent it passed a solid edge, and the run cannot go on.
+  const auto judge = [&](std::size_t p) {
+    const geometry::Edge* edge = nearest_edge(p);
+    if (edge == nullptr || edge->kind != geometry::EdgeKind::atmosphere) report_escape(p);
+    leaving.push_back(p);
+  };
   const auto& x = particles_.position;
   if (full) {
     for (std::size_t p = 0; p < particles_.size(); ++p) {
-      if (!state_is_finite(p) || (outline_ && !outline_->contains(in_outline_frame(x[p])))) report_escape(p);
+      if (!state_is_finite(p)) report_escape(p);
+      if (outline_ && !outline_->contains(in_outline_frame(x[p]))) judge(p);
     }
-    return;
+    return leaving;
   }
-  if (!outline_) return;
+  if (!outline_) return leaving;
   const auto& edges = outline_->edges();
   for (const EdgeCandidate& c : leak_candidates_) {
     const auto& e = edges[static_cast<std::size_t>(c.edge)];
     const Eigen::Vector2d p = in_outline_frame(x[static_cast<std::size_t>(c.particle)]);
     // Behind the edge's line: look closer (a reflex corner may still be inside).
-    if ((p - e.a).dot(e.inward_normal) < 0.0 && !outline_->contains(p)) {
-      report_escape(static_cast<std::size_t>(c.particle));
-    }
+    if ((p - e.a).dot(e.inward_normal) < 0.0 && !outline_->contains(p)) judge(static_cast<std::size_t>(c.particle));
   }
+  // A particle near two edges is a candidate of each (the candidates are in particle order).
+  leaving.erase(std::unique(leaving.begin(), leaving.end()), leaving.end());
+  return leaving;
+}
+
+template <int dim>
+const geometry::Edge* Simulation<dim>::nearest_edge(std::size_t p) const {
+  if (!outline_) return nullptr;
+  const geometry::Edge* nearest = nullptr;
+  double best = std::numeric_limits<double>::infinity();
+  const Eigen::Vector2d x = in_outline_frame(particles_.position[p]);
+  for (const auto& e : outline_->edges()) {
+    const double d = distance_to_segment(x, e.a, e.b);
+    if (d < best) best = d, nearest = &e;
+  }
+  return nearest;
+}
+
+namespace {
+
+// Keeps element p at new_index[p] (>= 0) and drops those at -1; the kept keep their order.
+template <typename T>
+void compact(std::vector<T>& values, const std::vector<std::int32_t>& new_index, std::size_t kept) {
+  for (std::size_t p = 0; p < values.size(); ++p) {
+    if (new_index[p] >= 0) values[static_cast<std::size_t>(new_index[p])] = values[p];
+  }
+  values.resize(kept);
+}
+
+}  // namespace
+
+template <int dim>
+void Simulation<dim>::remove_particles(const std::vector<std::size_t>& leaving) {
+  if (leaving.empty()) return;
+  const std::size_t n = particles_.size();
+  std::vector<std::int32_t>& new_index = sorting_.new_index;
+  new_index.assign(n, 0);
+  for (std::size_t p : leaving) {
+    departures_.push_back({particles_.id[p], nearest_edge(p)->index, cycle_, time_, particles_.mass[p],
+                           particles_.radius[p]});
+    new_index[p] = -1;
+  }
+  std::size_t kept = 0;
+  for (std::size_t p = 0; p < n; ++p) {
+    if (new_index[p] >= 0) new_index[p] = static_cast<std::int32_t>(kept++);
+  }
+  Particles<dim>& particles = particles_;
+  compact(particles.position, new_index, kept);
+  compact(particles.velocity, new_index, kept);
+  compact(particles.spin, new_index, kept);
+  compact(particles.radius, new_index, kept);
+  compact(particles.mass, new_index, kept);
+  compact(particles.inertia, new_index, kept);
+  compact(particles.id, new_index, kept);
+  // The weight the walls must carry, the kinetic scale and the step's free
+  // rates are the remaining particles' from now on.
+  derive_particle_constants();
+  renumber_contacts(new_index);
+  rebuild_neighbours();
 }
 
 template <int dim>
@@ -44,13 +110,7 @@ void Simulation<dim>::report_escape(std::size_t p) const {
   }
   std::string through;
   if (outline_) {
-    const geometry::Edge* nearest = nullptr;
-    double best = std::numeric_limits<double>::infinity();
-    for (const auto& e : outline_->edges()) {
-      const double d = distance_to_segment(in_outline_frame(x), e.a, e.b);
-      if (d < best) best = d, nearest = &e;
-    }
-    if (nearest) {
+    if (const geometry::Edge* nearest = nearest_edge(p)) {
       through = nearest->kind == geometry::EdgeKind::atmosphere
                     ? fmt::format(" through the open edge {}", nearest->index)
                     : fmt::format(" through the {} edge {} (it passed through a solid edge: the time step is "
@@ -62,9 +122,13 @@ void Simulation<dim>::report_escape(std::size_t p) const {
                                        through, cycle));
 }
 
-template void Simulation<2>::check_leaks(bool full) const;
+template std::vector<std::size_t> Simulation<2>::check_leaks(bool full) const;
+template const geometry::Edge* Simulation<2>::nearest_edge(std::size_t p) const;
+template void Simulation<2>::remove_particles(const std::vector<std::size_t>& leaving);
 template void Simulation<2>::report_escape(std::size_t p) const;
-template void Simulation<3>::check_leaks(bool full) const;
+template std::vector<std::size_t> Simulation<3>::check_leaks(bool full) const;
+template const geometry::Edge* Simulation<3>::nearest_edge(std::size_t p) const;
+template void Simulation<3>::remove_particles(const std::vector<std::size_t>& leaving);
 template void Simulation<3>::report_escape(std::size_t p) const;
 
 }  // namespace diefill::dem

@@ -273,15 +273,21 @@ void Simulation<dim>::sort_particles() {
   Sort::permute(p.inertia, order, sorting_.scratch_double);
   Sort::permute(p.id, order, sorting_.scratch_id);
   derive_particle_constants();  // in the new order, as restore() computes them
+  renumber_contacts(sorting_.new_index);
+  rebuild_neighbours();
+}
 
+template <int dim>
+void Simulation<dim>::renumber_contacts(const std::vector<std::int32_t>& new_index) {
   // Histories to the new indices, i < j (the shear force is stored on i), in
-  // (i, j) order: the touching entries, renumbered, then sorted in place
-  // through a permutation (4 bytes a contact; a sorted copy of the records
-  // would take 36 or 44).
+  // (i, j) order: the touching entries of particles still here, renumbered,
+  // then sorted in place through a permutation (4 bytes a contact; a sorted
+  // copy of the records would take 36 or 44).
   std::size_t kept = 0;
   for (std::size_t k = 0; k < pairs_.size(); ++k) {
     if (pair_touched_[k] == 0) continue;
-    PairEntry c{sorting_.new_index[static_cast<std::size_t>(pairs_[k].i)], sorting_.new_index[static_cast<std::size_t>(pairs_[k].j)]};
+    PairEntry c{new_index[static_cast<std::size_t>(pairs_[k].i)], new_index[static_cast<std::size_t>(pairs_[k].j)]};
+    if (c.i < 0 || c.j < 0) continue;
     ContactHistory<dim> h = pair_histories_[k];
     if (c.i > c.j) {
       std::swap(c.i, c.j);
@@ -301,12 +307,13 @@ void Simulation<dim>::sort_particles() {
     return pa.i < pb.i || (pa.i == pb.i && pa.j < pb.j);
   });
   permute_in_place(pair_order_, pairs_, pair_histories_);
-  std::erase_if(wall_contacts_, [](const WallContact<dim>& c) { return c.normal_force < 0.0; });
-  for (WallContact<dim>& c : wall_contacts_) c.particle = sorting_.new_index[static_cast<std::size_t>(c.particle)];
+  std::erase_if(wall_contacts_, [&new_index](const WallContact<dim>& c) {
+    return c.normal_force < 0.0 || new_index[static_cast<std::size_t>(c.particle)] < 0;
+  });
+  for (WallContact<dim>& c : wall_contacts_) c.particle = new_index[static_cast<std::size_t>(c.particle)];
   std::sort(wall_contacts_.begin(), wall_contacts_.end(), [](const WallContact<dim>& a, const WallContact<dim>& b) {
     return a.particle < b.particle || (a.particle == b.particle && a.wall < b.wall);
   });
-  rebuild_neighbours();
 }
 
 template <int dim>
@@ -322,6 +329,7 @@ template void Simulation<2>::build_gather_index();
 template void Simulation<2>::bound_the_moves(const StepMeasures& m);
 template void Simulation<2>::test_moves_now();
 template void Simulation<2>::sort_particles();
+template void Simulation<2>::renumber_contacts(const std::vector<std::int32_t>& new_index);
 template void Simulation<2>::set_sort_interval(long cycles);
 template void Simulation<3>::rebuild_neighbours();
 template void Simulation<3>::wrap_periodic_positions();
@@ -330,6 +338,7 @@ template void Simulation<3>::build_gather_index();
 template void Simulation<3>::bound_the_moves(const StepMeasures& m);
 template void Simulation<3>::test_moves_now();
 template void Simulation<3>::sort_particles();
+template void Simulation<3>::renumber_contacts(const std::vector<std::int32_t>& new_index);
 template void Simulation<3>::set_sort_interval(long cycles);
 
 }  // namespace diefill::dem

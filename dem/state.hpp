@@ -15,6 +15,7 @@ enum class EndReason {
   cycles,       // end.cycles reached
   time,         // end.time reached
   equilibrium,  // static: force, kinetic-energy and weight measures below their thresholds (DemEnd)
+  emptied,      // every particle left through the open edges
 };
 
 const char* to_string(EndReason reason);
@@ -30,6 +31,18 @@ struct ContactRecord {
   Vec normal = Vec::Zero();  // unit, from particle i toward the other body
   double normal_force = 0.0;  // >= 0, compressive
   Vec shear_force = Vec::Zero();  // on particle i
+};
+
+// A particle that left the die through an open edge (and was removed, as
+// LIGGGHTS drops an atom that leaves its box): what it was and where and when
+// it went, so outflow can be counted per edge and over time.
+struct Departure {
+  std::int64_t id = 0;
+  int edge = 0;     // the outline edge it crossed (an atmosphere edge)
+  long cycle = 0;   // the cycle at whose end its centre was found outside
+  double time = 0.0;
+  double mass = 0.0, radius = 0.0;
+  bool operator==(const Departure&) const = default;
 };
 
 // Everything a run needs to go on exactly where it stopped.
@@ -61,6 +74,7 @@ struct SimulationState {
   // Since when the walls have carried the weight at every check (dem.end.weight_window);
   // < 0: not at the last check. Part of the state so that a resumed run stops at the same cycle.
   double weight_held_since = -1.0;
+  std::vector<Departure> departures;  // in the order they left
 
   bool operator==(const SimulationState&) const = default;
 };

@@ -258,6 +258,11 @@ void run_study(const Study& loaded, const StudyRunOptions& options) {
     }
     failures += plot(py + quoted(scripts / "plot_dem_measurements.py") + " " + quoted(out.dem()) +
                            " -o " + quoted(out.plots()) + " >/dev/null");
+    // What left through the open edges, if anything did.
+    if (fs::exists(out.dem() / "outflow.csv")) {
+      failures += plot(py + quoted(scripts / "plot_outflow.py") + " " + quoted(out.dem()) + " -o " +
+                             quoted(out.plots()) + " >/dev/null");
+    }
     // DEM snapshots at a few times, like the reference study's figures 19-25.
     std::vector<fs::path> frames;
     for (const auto& e : fs::directory_iterator(out.dem() / "frames")) frames.push_back(e.path());

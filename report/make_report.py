@@ -282,6 +282,20 @@ def feed_shoe(study_dir, study, report_dir, plots, metrics_by_model):
     return out
 
 
+def outflow(dem_summary, study, report_dir, plots):
+    """What left through the open edges: per edge, and the mass against time."""
+    edges = dem_summary.get("outflow") or []
+    if not dem_summary.get("particles_departed"):
+        return []
+    unit = "kg" if study["die"].get("depth", 0) > 0 else "kg/m"
+    rows = [(f"edge {e['edge']}", fmt(e["count"]), fmt(e["mass"])) for e in edges]
+    return ["<h3>Outflow</h3>",
+            f"<p>Particles whose centres crossed an open edge were removed from the DEM run and counted "
+            f"({fmt(dem_summary.get('particles'))} stayed in the die).</p>",
+            table(rows, ["open edge", "particles", f"mass ({unit})"]),
+            figure(report_dir, plots / "outflow.png", "Mass that left through each open edge against time")]
+
+
 def main():
     if len(sys.argv) != 2:
         sys.exit(__doc__)
@@ -321,8 +335,9 @@ def main():
                      f"<p>Whole study: {fmt(run.get('total_seconds'))} s of wall time.</p>"]
     if dem_summary:
         sections.append(table([(k, fmt(dem_summary.get(k))) for k in
-                               ("particles", "cycles", "time", "end_reason", "frames", "wall_seconds_total",
-                                "particle_steps_per_second")], ["DEM", ""]))
+                               ("particles", "particles_departed", "mass_departed", "cycles", "time", "end_reason",
+                                "frames", "wall_seconds_total", "particle_steps_per_second")], ["DEM", ""]))
+        sections += outflow(dem_summary, study, report_dir, plots)
 
     sections += feed_shoe(study_dir, study, report_dir, plots, metrics_by_model)
 

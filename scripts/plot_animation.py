@@ -20,10 +20,9 @@ def dem_animation(dem_dir, output):
         return
     with open_h5(frames[-1]) as f:
         study, edges = text_attr(f, "study_name"), die_edges(text_attr(f, "study_text"))
-        radius = f["particles/radius"][:]
     fig, ax = plt.subplots(figsize=(5, 7))
     draw_die(ax, edges)
-    disks = PatchCollection([Circle((0, 0), r) for r in radius], cmap="viridis", linewidths=0)
+    disks = PatchCollection([], cmap="viridis", linewidths=0)
     ax.add_collection(disks)
     disks.set_clim(0, 1)
     fig.colorbar(disks, ax=ax, label="speed (m/s)", shrink=0.8)
@@ -32,10 +31,12 @@ def dem_animation(dem_dir, output):
     def draw(k):
         with open_h5(frames[k]) as f:
             position, velocity, time = f["particles/position"][:], f["particles/velocity"][:], float(f.attrs["time"])
+            # Each frame's own particles: those that left through open edges are gone from later frames.
+            radius = f["particles/radius"][:]
         disks.set_paths([Circle(p, r) for p, r in zip(position, radius)])
         speed = np.linalg.norm(velocity, axis=1)
         disks.set_array(speed)
-        disks.set_clim(0, max(1e-6, float(np.percentile(speed, 99))))
+        disks.set_clim(0, max(1e-6, float(np.percentile(speed, 99)) if len(speed) else 0.0))
         title.set_text(f"{study}: DEM fill, t = {time:.3f} s")
         return disks, title
 

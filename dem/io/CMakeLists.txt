@@ -7,6 +7,7 @@ add_library(diefill_dem_io
   progress.cpp
   resources.cpp
   wall_output.cpp
+  outflow.cpp
 )
 add_library(diefill::dem_io ALIAS diefill_dem_io)
 target_link_libraries(diefill_dem_io

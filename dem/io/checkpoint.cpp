@@ -176,6 +176,18 @@ void write_checkpoint(const std::filesystem::path& dem_dir, const Checkpoint<dim
     std::vector<int64_t> sets;
     for (const auto& w : s.walls) sets.insert(sets.end(), {w.set, w.active ? 1 : 0});
     f.write("walls/sets", sets, {s.walls.size(), 2});
+    // The particles that left (a group only where some did, so that a run
+    // where none leaves writes what earlier versions wrote).
+    if (!s.departures.empty()) {
+      std::vector<int64_t> integers;
+      std::vector<double> values;
+      for (const Departure& departure : s.departures) {
+        integers.insert(integers.end(), {departure.id, departure.edge, departure.cycle});
+        values.insert(values.end(), {departure.time, departure.mass, departure.radius});
+      }
+      f.write("departures/id_edge_cycle", integers, {s.departures.size(), 3});
+      f.write("departures/time_mass_radius", values, {s.departures.size(), 3});
+    }
   });
   // Keep the last complete checkpoint until the new one is in place.
   std::error_code ec;
@@ -247,6 +259,18 @@ Checkpoint<dim> read_checkpoint(const std::filesystem::path& dem_dir) {
     for (size_t k = 0; k < s.walls.size(); ++k) {
       s.walls[k].set = static_cast<int>(sets[2 * k]);
       s.walls[k].active = sets[2 * k + 1] != 0;
+    }
+  }
+  if (f.exists("departures/id_edge_cycle")) {
+    const auto integers = f.read_integers("departures/id_edge_cycle");
+    const auto values = f.read_doubles("departures/time_mass_radius");
+    if (integers.size() % 3 != 0 || values.size() != integers.size()) {
+      throw std::runtime_error(path.string() + ": the departures tables do not match.");
+    }
+    for (size_t k = 0; 3 * k < integers.size(); ++k) {
+      s.departures.push_back({integers[3 * k], static_cast<int>(integers[3 * k + 1]),
+                              static_cast<long>(integers[3 * k + 2]), values[3 * k], values[3 * k + 1],
+                              values[3 * k + 2]});
     }
   }
   return c;

@@ -269,6 +269,19 @@ void write_frame_hdf5(const std::filesystem::path& dem_dir, const Study& study, 
     f.set_attribute("/", "dt", info.dt);
     f.set_attribute("/", "kinetic_energy", info.kinetic_energy);
     f.set_attribute("/", "end_reason", info.end_reason);
+    // The particles in the frame are those still in the die; what left is counted here.
+    std::vector<int64_t> outflow_edge, outflow_count;
+    std::vector<double> outflow_mass;
+    for (const EdgeOutflow& e : info.outflow) {
+      outflow_edge.push_back(e.edge);
+      outflow_count.push_back(e.count);
+      outflow_mass.push_back(e.mass);
+    }
+    f.set_attribute("/", "particles_departed", std::accumulate(outflow_count.begin(), outflow_count.end(), int64_t{0}));
+    f.set_attribute("/", "mass_departed", std::accumulate(outflow_mass.begin(), outflow_mass.end(), 0.0));
+    f.write("outflow/edge", outflow_edge);
+    f.write("outflow/count", outflow_count);
+    f.write("outflow/mass", outflow_mass);
     f.write("particles/id", ids);
     f.write("particles/position", position, {n, d});
     f.write("particles/velocity", velocity, {n, d});

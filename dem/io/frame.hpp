@@ -14,6 +14,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "dem/io/outflow.hpp"
 #include "dem/measure.hpp"
 #include "dem/particles.hpp"
 #include "dem/state.hpp"
@@ -28,6 +29,7 @@ struct FrameInfo {
   double dt = 0.0;
   double kinetic_energy = 0.0;
   std::string end_reason;  // "running" except in the last frame
+  std::vector<EdgeOutflow> outflow;  // what left through each open edge up to this frame
 };
 
 // What a frame measures of its packing (dem/measure.hpp), in study order:

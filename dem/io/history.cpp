@@ -1,5 +1,6 @@
 #include "dem/io/history.hpp"
 
+#include <limits>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -34,7 +35,17 @@ void ParticleHistory<dim>::sample(double time, long cycle, const Particles<dim>&
   times_.push_back(time);
   cycles_.push_back(cycle);
   for (long id : ids_) {
-    const size_t i = index_of.at(id);
+    const auto found = index_of.find(id);
+    if (found == index_of.end()) {
+      // It left through an open edge: its history ends in NaN samples (gaps in a plot).
+      const double nan = std::numeric_limits<double>::quiet_NaN();
+      position_.insert(position_.end(), dim, nan);
+      velocity_.insert(velocity_.end(), dim, nan);
+      force_.insert(force_.end(), dim, nan);
+      spin_.insert(spin_.end(), spin_components<dim>, nan);
+      continue;
+    }
+    const size_t i = found->second;
     append_flat(position_, p.position[i]);
     append_flat(velocity_, p.velocity[i]);
     append_flat(force_, force[id]);

@@ -11,6 +11,7 @@
 #include "dem/io/checkpoint.hpp"
 #include "dem/io/frame.hpp"
 #include "dem/io/history.hpp"
+#include "dem/io/outflow.hpp"
 #include "dem/io/progress.hpp"
 #include "dem/io/resources.hpp"
 #include "dem/io/wall_output.hpp"
@@ -115,7 +116,7 @@ void prepare_output(const std::filesystem::path& dir, bool resume) {
     // A fresh run replaces a previous run's output rather than mixing with it.
     for (const char* stale : {"frames", "vtk"}) std::filesystem::remove_all(dir / stale, ec);
     for (const char* stale : {"checkpoint.h5", "checkpoint.previous.h5", "summary.json", "history.h5",
-                              "measurements.csv", "regions.csv", "wall_forces.csv", "fill_metrics.json",
+                              "measurements.csv", "regions.csv", "wall_forces.csv", "outflow.csv", "fill_metrics.json",
                               "density_map.csv"}) {
       std::filesystem::remove(dir / stale, ec);
     }
@@ -167,17 +168,17 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
   const auto start = Clock::now();
   auto last_checkpoint = start;
   const double wall_before = book.wall_seconds;
-  const long first_cycle = sim.cycle();
   auto save_checkpoint = [&] {
     if (!history.empty()) history.write(dir / "history.h5");  // before the checkpoint that refers to it
     wall_forces.write(dir / "wall_forces.csv");
+    write_outflow_csv(dir, sim.departures());
     book.state = sim.snapshot();
     book.wall_seconds = wall_before + seconds_since(start);
     write_checkpoint(dir, book);
   };
   auto write_frame = [&] {
     FrameInfo info{book.next_frame, sim.time(), sim.cycle(), sim.dt(), sim.kinetic_energy(),
-                   to_string(sim.end_reason())};
+                   to_string(sim.end_reason()), outflow_by_edge(study.die.outline, sim.departures())};
     const auto contacts = sim.contacts();
     book.frame_times.push_back(sim.time());
     const FrameMeasurements<dim> measured = measure_frame(study, sim.particles(), contacts);
@@ -203,6 +204,7 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
     if (book.frame_times[k] < due * (1.0 - 1e-12)) ++off_interval;
   }
   RunSummary summary;
+  double particle_steps = 0.0;  // of this run: the count falls as particles leave
   // The order inside one pass (frame, end, checkpoint, step) is the same in a
   // fresh and a resumed run, so both take the same steps.
   while (true) {
@@ -225,6 +227,7 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
       summary.interrupted = true;
       break;
     }
+    particle_steps += static_cast<double>(sim.particles().size());
     sim.step();
     progress.update(sim, seconds_since(start));
   }
@@ -238,17 +241,26 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
     write_fill_metrics(dir, study, sim);
   }
   summary.particles = sim.particles().size();
+  summary.departed = sim.departures().size();
+  for (const Departure& d : sim.departures()) summary.mass_departed += d.mass;
   summary.cycles = sim.cycle();
   summary.time = sim.time();
   summary.end_reason = summary.interrupted ? "interrupted" : to_string(sim.end_reason());
   summary.frames = book.next_frame;
   summary.wall_seconds = seconds_since(start);
   summary.particle_steps_per_second =
-      summary.wall_seconds > 0 ? double(sim.cycle() - first_cycle) * double(summary.particles) / summary.wall_seconds : 0.0;
+      summary.wall_seconds > 0 ? particle_steps / summary.wall_seconds : 0.0;
   if (!summary.interrupted) {
+    nlohmann::json outflow = nlohmann::json::array();
+    for (const EdgeOutflow& e : outflow_by_edge(study.die.outline, sim.departures())) {
+      outflow.push_back({{"edge", e.edge}, {"count", e.count}, {"mass", e.mass}});
+    }
     const nlohmann::json json{{"study", study.name},
                               {"dimension", dim},
                               {"particles", summary.particles},
+                              {"particles_departed", summary.departed},
+                              {"mass_departed", summary.mass_departed},
+                              {"outflow", outflow},
                               {"cycles", summary.cycles},
                               {"time", summary.time},
                               {"end_reason", summary.end_reason},

@@ -17,7 +17,9 @@ struct RunOptions {
 };
 
 struct RunSummary {
-  std::size_t particles = 0;
+  std::size_t particles = 0;  // in the die at the end
+  std::size_t departed = 0;   // left through open edges
+  double mass_departed = 0.0;
   long cycles = 0;
   double time = 0.0;
   std::string end_reason;

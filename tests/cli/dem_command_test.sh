@@ -2,10 +2,10 @@
 # Shows that `diefill dem` runs the CI study to the end with its output in place,
 # and that each kind of bad input or fault stops it with one clear message, a
 # non-zero exit and no half-written file: a fixed step above critical, a fill
-# region that cannot hold the count, a leak through an open edge, an unwritable
-# output folder, --resume with nothing to resume or from a damaged checkpoint,
-# and a study needing more memory or disk than the machine has (refused before
-# anything is written).
+# region that cannot hold the count, an unwritable output folder, --resume with
+# nothing to resume or from a damaged checkpoint, and a study needing more memory
+# or disk than the machine has (refused before anything is written). Particles
+# that leave through an open edge are removed and counted, across a resume too.
 set -u
 diefill=$1
 source_dir=$2
@@ -28,8 +28,31 @@ expect_error step-past-contacts "dem.time_step.fixed = 0.01: the step of the fir
 [ ! -e "$work/dt-far" ] || fail "step-past-contacts: the output folder was created"
 expect_error fill-too-small "holds [0-9]+ particles" -- \
   dem "$study" --quiet --out "$work/fill" --set powder.fill.count=330
-expect_error leak "left the die .* open edge 10" -- \
-  dem "$study" --quiet --out "$work/leak" --set 'die.open_edges=[9, 10]'
+# Opening the left wall (edge 10) lets particles out: they are removed and counted, and a
+# run resumed mid-outflow writes the same outflow and final frame as one that ran straight.
+"$diefill" dem "$study" --quiet --out "$work/leak" --set 'die.open_edges=[9, 10]' --set dem.end.time=0.3 \
+  >"$work/leak.out" 2>&1 || fail "a run with an open side failed: $(cat "$work/leak.out")"
+grep -q "particles ([0-9]* left through open edges" "$work/leak.out" || fail "no outflow in the summary line: $(cat "$work/leak.out")"
+/usr/bin/python3 - "$work/leak" "$study" <<'PY' || fail "outflow of the open side"
+import csv, json, sys, tomllib
+out, study = sys.argv[1], sys.argv[2]
+summary = json.load(open(f"{out}/summary.json"))
+generated = tomllib.load(open(study, "rb"))["powder"]["fill"]["count"]
+rows = list(csv.DictReader(open(f"{out}/outflow.csv")))
+assert rows and all(r["edge"] == "10" for r in rows), "departures not all through edge 10"
+assert summary["particles"] + summary["particles_departed"] == generated, summary
+assert len(rows) == summary["particles_departed"] == int(rows[-1]["total_count"]), (len(rows), summary)
+PY
+"$diefill" dem "$study" --quiet --out "$work/leak2" --set 'die.open_edges=[9, 10]' --set dem.end.time=0.2 >/dev/null 2>&1 &&
+  "$diefill" dem "$study" --quiet --out "$work/leak2" --set 'die.open_edges=[9, 10]' --set dem.end.time=0.2 \
+    --extend-to 0.3 >"$work/leak2.out" 2>&1 || fail "the outflow run did not resume: $(cat "$work/leak2.out")"
+cmp -s "$work/leak/outflow.csv" "$work/leak2/outflow.csv" || fail "a resumed outflow differs from a straight one"
+cmp -s "$work/leak/frames/frame_000006.h5" "$work/leak2/frames/frame_000006.h5" ||
+  /usr/bin/python3 -c "
+import h5py, numpy, sys
+a, b = (h5py.File(f'$work/{d}/frames/frame_000006.h5') for d in ('leak', 'leak2'))
+sys.exit(0 if all(numpy.array_equal(a[k][:], b[k][:]) for k in ('particles/id', 'particles/position', 'outflow/count')) else 1)
+" || fail "the resumed outflow run's last frame differs"
 touch "$work/a-file"
 expect_error unwritable "$work/a-file/dem" -- dem "$study" --quiet --out "$work/a-file/dem"
 expect_error threads-zero "--threads: must be a whole number from 1 to 1024, not 0" -- dem "$study" --threads 0

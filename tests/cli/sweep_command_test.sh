@@ -71,14 +71,16 @@ stat -c '%y' "$work/k/p001/done.json" >"$work/k-before"
 stat -c '%y' "$work/k/p001/done.json" | diff "$work/k-before" - >/dev/null || fail "p001 ran again"
 
 # --- a point that fails at run time --------------------------------------------------
-# Opening the left wall (edge 10) lets particles leave the die: that point's DEM stops.
-# Its value, an array with a comma, is one value (commas inside brackets do not split).
-bad=(--dem-only --set dem.end.time=0.3 --set 'die.open_edges=[9],[9, 10]' --no-plot --out "$work/f")
+# A fixed step of 1 ms over the first 800 cycles exceeds the critical step of the contacts
+# the particles land in: that point's DEM stops. The open edges, an array with a comma, are
+# one value (commas inside brackets do not split): the left wall open, particles leave.
+bad=(--dem-only --set dem.end.time=0.3 --set dem.time_step.fixed_cycles=800 --set 'dem.time_step.fixed=1e-4,1e-3'
+  --set 'die.open_edges=[9, 10]' --no-plot --out "$work/f")
 if "$diefill" sweep "$study" "${bad[@]}" >"$work/fail1" 2>"$work/fail1.err"; then fail "a sweep with a failing point exited 0"; fi
 grep -q "1 of 2 points failed (p001)" "$work/fail1.err" || fail "failure not reported: $(cat "$work/fail1" "$work/fail1.err")"
-grep -q "p001 die.open_edges=\[9, 10\]: FAILED (exit 1).*open edge 10" "$work/fail1" ||
+grep -q "p001 dem.time_step.fixed=1e-3: FAILED (exit 1).*exceeds the critical step" "$work/fail1" ||
   fail "the point's own message is not shown: $(cat "$work/fail1")"
-grep -q '^p000,0.3,\[9\],done,' "$work/f/sweep.csv" && grep -q '^p001,0.3,"\[9, 10\]",failed,' "$work/f/sweep.csv" ||
+grep -q '^p000,0.3,800,1e-4,"\[9, 10\]",done,' "$work/f/sweep.csv" && grep -q '^p001,0.3,800,1e-3,"\[9, 10\]",failed,' "$work/f/sweep.csv" ||
   fail "rows of a failed sweep: $(cat "$work/f/sweep.csv")"
 "$diefill" sweep "$study" "${bad[@]}" >"$work/fail2" 2>&1
 grep -q "p001 .*running again (it failed earlier)" "$work/fail2" || fail "failed point not retried: $(cat "$work/fail2")"

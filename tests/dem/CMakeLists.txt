@@ -13,6 +13,7 @@ add_executable(dem_tests
   generation_test.cpp
   packing_test.cpp
   run_test.cpp
+  outflow_test.cpp
   threads_test.cpp
   physics_3d_test.cpp
   periodic_3d_test.cpp

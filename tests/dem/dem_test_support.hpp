@@ -58,24 +58,36 @@ inline Particles<2> one_disk(Vec2 x, double r, Vec2 v = Vec2::Zero(), double spi
   return p;
 }
 
-// 60 disks of 4-5 mm falling into a box 0.1 m wide onto its floor and
-// settling (local damping 0.7, gravity): contacts, rebuilds, shear histories.
-// `end`: its end criteria (default: plain_settings', none).
-inline Simulation<2> small_bed(const DemEnd* end = nullptr) {
-  const auto outline = box_outline(0.1, 0.2);
+// 60 steel disks of 4-5 mm placed in `region` (seed 5).
+inline GenerationSpec sixty_disks(const geometry::Box& region) {
   GenerationSpec spec;
-  spec.region = {{0.0, 0.0}, {0.1, 0.08}};
+  spec.region = region;
   spec.count = 60;
   spec.radius_min = 0.004;
   spec.radius_max = 0.005;
   spec.density = 7800.0;
   spec.seed = 5;
+  return spec;
+}
+
+// Their settings: gravity, local damping 0.7, 500 fixed cycles of 2e-5 s, then adaptive.
+inline SimulationSettings<2> falling_disk_settings() {
   SimulationSettings<2> s = plain_settings(1e8, 0.3, 2e-5);
   s.gravity = Vec2(0.0, -9.81);
   s.local_damping = 0.7;
   s.time_step = {2e-5, 500, 0.8};
+  return s;
+}
+
+// 60 disks of 4-5 mm falling into a box 0.1 m wide onto its floor and
+// settling (local damping 0.7, gravity): contacts, rebuilds, shear histories.
+// `end`: its end criteria (default: plain_settings', none).
+inline Simulation<2> small_bed(const DemEnd* end = nullptr) {
+  const auto outline = box_outline(0.1, 0.2);
+  SimulationSettings<2> s = falling_disk_settings();
   if (end) s.end = *end;
-  return Simulation<2>(walls_from_outline(outline), generate_particles(outline, spec), s, outline);
+  return Simulation<2>(walls_from_outline(outline), generate_particles(outline, sixty_disks({{0.0, 0.0}, {0.1, 0.08}})),
+                       s, outline);
 }
 
 }  // namespace diefill::dem::test

@@ -1,6 +1,6 @@
 // Whole runs: a study's settling run conserves particles and keeps them
-// inside; snapshot/restore resumes bit for bit; a leak through an open edge
-// stops the run with a message naming the particle, place, edge and cycle.
+// inside; snapshot/restore resumes bit for bit; the end criteria. (Particles
+// that leave: outflow_test.cpp.)
 #include <gtest/gtest.h>
 
 #include <limits>
@@ -85,20 +85,6 @@ TEST(Run, SnapshotWithoutRestoreDoesNotChangeTheRun) {
     if (n % 700 == 0) checked.snapshot();
   }
   EXPECT_TRUE(plain.particles() == checked.particles());
-}
-
-TEST(Run, LeakThroughTheOpenEdgeIsReported) {
-  const auto outline = test::box_outline(0.1, 0.2);  // edge 2 (the top) is open
-  auto s = test::plain_settings(1e8, 0.3, 1e-5);
-  Simulation<2> sim(walls_from_outline(outline), test::one_disk({0.05, 0.19}, 0.005, Vec2(0.0, 5.0)), s, outline);
-  try {
-    sim.run(1000);  // 10 mm to the top at 5 mm/ms: out after 200 cycles
-    FAIL() << "the particle left through the open top";
-  } catch (const std::runtime_error& e) {
-    const std::string message = e.what();
-    EXPECT_NE(message.find("particle 0 left the die at (0.05, 0.2"), std::string::npos) << message;
-    EXPECT_NE(message.find("through the open edge 2 at cycle 20"), std::string::npos) << message;
-  }
 }
 
 TEST(Run, EndsOnCyclesTimeOrEquilibrium) {

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -103,6 +105,48 @@ TEST(RunStudy, EveryFrameKeepsAllParticlesInsideTheDie) {
   EXPECT_GT(chains->GetOutput()->GetNumberOfLines(), n / 2);  // a settled bed is full of contacts
   EXPECT_NE(chains->GetOutput()->GetCellData()->GetArray("normal_force"), nullptr);
   EXPECT_TRUE(fs::exists(dir / "checkpoint.h5"));
+}
+
+TEST(RunStudy, ParticlesThatLeaveAreCountedInEveryFrameAndEndTheirHistories) {
+  // The left wall (edge 10) open: the powder falling past it leaves the die.
+  const Study study = ci_study({Override::parse("die.open_edges=[9, 10]"), Override::parse("dem.end.time=0.3")});
+  const fs::path dir = fresh_dir("outflow");
+  const RunSummary summary = run_study(study, {dir, false, true});
+  const auto n = static_cast<std::size_t>(study.powder.particle_count());
+  ASSERT_GT(summary.departed, 0u);
+  EXPECT_EQ(summary.particles + summary.departed, n);
+  int64_t departed_before = 0;
+  for (int k = 0; k < summary.frames; ++k) {
+    const io::Hdf5File f = io::Hdf5File::open_read(frame_path(dir, k));
+    const auto ids = f.read_integers("particles/id");
+    const int64_t departed = f.integer_attribute("/", "particles_departed");
+    EXPECT_EQ(ids.size() + static_cast<std::size_t>(departed), n) << "frame " << k;
+    EXPECT_GE(departed, departed_before) << "frame " << k << ": a particle came back";
+    departed_before = departed;
+    const auto edges = f.read_integers("outflow/edge"), counts = f.read_integers("outflow/count");
+    ASSERT_EQ(edges, (std::vector<int64_t>{9, 10}));  // the open edges, in edge order
+    EXPECT_EQ(counts[0] + counts[1], departed);
+  }
+  EXPECT_EQ(departed_before, static_cast<int64_t>(summary.departed));
+  // The history's samples of a particle that left are NaN from the first sample after it left.
+  const Checkpoint<2> book = read_checkpoint<2>(dir);
+  ASSERT_EQ(book.state.departures.size(), summary.departed);
+  const io::Hdf5File history = io::Hdf5File::open_read(dir / "history.h5");
+  const auto ids = history.read_integers("id");
+  const auto cycles = history.read_integers("cycle");
+  const auto position = history.read_doubles("position");
+  int ended = 0;
+  for (const Departure& d : book.state.departures) {
+    const auto at = std::find(ids.begin(), ids.end(), d.id);
+    if (at == ids.end()) continue;
+    const auto column = static_cast<std::size_t>(at - ids.begin());
+    ++ended;
+    for (std::size_t s = 0; s < cycles.size(); ++s) {
+      const double x = position[(s * ids.size() + column) * 2];
+      EXPECT_EQ(std::isnan(x), cycles[s] >= d.cycle) << "particle " << d.id << " at cycle " << cycles[s];
+    }
+  }
+  EXPECT_GT(ended, 0) << "no tracked particle left: the history's NaN samples are untested";
 }
 
 std::vector<double> final_positions(const fs::path& dir, int frames) {
