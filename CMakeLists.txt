@@ -24,6 +24,10 @@ find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+# A die outline from a drawing: dxflib (DXF) and tinyxml2 (SVG's XML).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(dxflib REQUIRED IMPORTED_TARGET dxflib)
+find_package(tinyxml2 REQUIRED)
 # The serial HDF5, the one VTK links, even where an MPI build is also installed.
 set(HDF5_PREFER_PARALLEL OFF)
 find_package(HDF5 REQUIRED COMPONENTS C)

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
@@ -63,6 +64,12 @@ void print_start_masses(const Study& s) {
   const double dem_mass = dem_solid * s.powder.density * depth;
   fmt::print("Starting powder mass{}:\n", s.die.is_3d() ? "" : " (per metre of thickness)");
   fmt::print("  {:<10} {:.6g} {} ({} particles as generated)\n", "DEM", dem_mass, unit, s.particle_count());
+  if (!s.die.outline.is_rectilinear()) {
+    // The CFD start is planned on the case's own mesh, which no block plan here describes.
+    fmt::print("  {:<10} planned on the case's mesh of the slanted outline, when diefill cfd writes it\n",
+               fmt::join(s.cfd.models, ", "));
+    return;
+  }
   const cfd::BlockMesh mesh = cfd::plan_block_mesh(s.die.outline, s.cfd.cell_size, cfd::case_depth(s));
   for (const std::string& name : s.cfd.models) {
     const cfd::ModelSetup setup = cfd::find_model(name).setup(s);
@@ -79,13 +86,35 @@ void print_start_masses(const Study& s) {
   }
 }
 
+// The CFD cases' size: a rectilinear outline's blockMesh plan here; a slanted
+// one's mesh is made when its case is written.
+void print_cfd_mesh(const Study& s) {
+  if (!s.die.outline.is_rectilinear()) {
+    fmt::print("CFD: models {}, cell size {:g} m ({}), end time {:g} s; the outline has slanted edges: a case's "
+               "cells and memory are known once diefill cfd meshes it\n",
+               fmt::join(s.cfd.models, ", "), s.cfd.cell_size, cfd::case_geometry(s), s.cfd.end_time);
+    return;
+  }
+  const cfd::BlockMesh mesh = cfd::plan_block_mesh(s.die.outline, s.cfd.cell_size, cfd::case_depth(s));
+  fmt::print("CFD: models {}, cell size {:g} m, {} cells ({}), end time {:g} s; about {} of memory a case, "
+             "{} available\n", fmt::join(s.cfd.models, ", "), s.cfd.cell_size, mesh.cell_count(), cfd::case_geometry(s),
+             s.cfd.end_time, io::gib(cfd::case_memory(mesh.cell_count(), 1)), io::gib(io::available_memory()));
+  if (cfd::case_memory(mesh.cell_count(), 1) > io::available_memory()) {
+    fmt::print("  More than this machine has: diefill cfd writes these cases but will not run them here.\n");
+  }
+}
+
 void print_summary(const Study& s, double packing) {
   const auto& outline = s.die.outline;
   const Box bb = outline.bounding_box();
   fmt::print("Study {} ({}){}\n", s.name, s.source.string(), s.description.empty() ? "" : ": " + s.description);
-  fmt::print("Die: {} edges, area {:.6g} m^2, bounding box [{:g}, {:g}] x [{:g}, {:g}] m, {} CFD blocks\n",
+  const long slanted = std::count_if(outline.edges().begin(), outline.edges().end(),
+                                     [](const geometry::Edge& e) { return e.a.x() != e.b.x() && e.a.y() != e.b.y(); });
+  fmt::print("Die: {} edges, area {:.6g} m^2, bounding box [{:g}, {:g}] x [{:g}, {:g}] m, {}\n",
              outline.edges().size(), outline.area(), bb.min.x(), bb.max.x(), bb.min.y(), bb.max.y(),
-             outline.rectangles().size());
+             outline.is_rectilinear() ? fmt::format("{} CFD blocks", outline.rectangles().size())
+                                      : fmt::format("{} of them slanted (no CFD blocks: the CFD case chooses its mesher)",
+                                                    slanted));
   for (const auto& e : outline.edges()) {
     fmt::print("  edge {:2d} {:<10} ({:g}, {:g}) -> ({:g}, {:g})  length {:.4g} m\n", e.index,
                geometry::to_string(e.kind), e.a.x(), e.a.y(), e.b.x(), e.b.y(), e.length());
@@ -125,13 +154,7 @@ void print_summary(const Study& s, double packing) {
   fmt::print("At packing {:g}: the {} particles cover {:.4g} m^2 of the outline's plane, {:.2f} x the die area\n",
              packing, count, solid / packing, solid / packing / outline.area());
   print_moving_walls(s);
-  const cfd::BlockMesh mesh = cfd::plan_block_mesh(outline, s.cfd.cell_size, cfd::case_depth(s));
-  fmt::print("CFD: models {}, cell size {:g} m, {} cells ({}), end time {:g} s; about {} of memory a case, "
-             "{} available\n", fmt::join(s.cfd.models, ", "), s.cfd.cell_size, mesh.cell_count(), cfd::case_geometry(s),
-             s.cfd.end_time, io::gib(cfd::case_memory(mesh.cell_count(), 1)), io::gib(io::available_memory()));
-  if (cfd::case_memory(mesh.cell_count(), 1) > io::available_memory()) {
-    fmt::print("  More than this machine has: diefill cfd writes these cases but will not run them here.\n");
-  }
+  print_cfd_mesh(s);
   // The kinetic start depends on alphaMax: the calibrated one where a calibration of
   // this powder exists (check runs no DEM), else the fallback, said so.
   const auto calibration = calibrate::read_calibration(calibrate::calibration_path(s), calibrate::calibration_fingerprint(s));

@@ -186,6 +186,7 @@ void write_compare_outputs(const std::filesystem::path& dir, const GridFields& f
     h5.set_attribute("/", "format", std::string("diefill-compare-1"));
     h5.set_attribute("/", "study_name", p.study_name);
     h5.set_attribute("/", "study_text", p.study_text);
+    h5.set_attribute("/", "study_resolved", p.study_resolved);
     h5.set_attribute("/", "model", p.model);
     h5.set_attribute("/", "dem_frame", p.dem_frame.string());
     h5.set_attribute("/", "dem_time", p.dem_time);

@@ -1,7 +1,9 @@
 # The shared die definition: study file -> validated Study, and the geometry
-# every method builds on (walls, inside test, rectangles, grid mask).
+# every method builds on (walls, inside test, rectangles, polygon clipping,
+# grid mask).
 add_library(diefill_geometry
   outline.cpp
+  polygon_clip.cpp
   grid.cpp
   study.cpp
   study_file.cpp
@@ -11,10 +13,16 @@ add_library(diefill_geometry
   read_powder.cpp
   read_dem.cpp
   read_cfd.cpp
+  read_drawing.cpp
+  dxf_outline.cpp
+  svg_outline.cpp
+  svg_path_data.cpp
   svg.cpp
 )
 add_library(diefill::geometry ALIAS diefill_geometry)
 target_include_directories(diefill_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(diefill_geometry
   PUBLIC Eigen3::Eigen
-  PRIVATE tomlplusplus::tomlplusplus fmt::fmt diefill_warnings)
+  PRIVATE tomlplusplus::tomlplusplus fmt::fmt diefill_warnings
+          # drawings a die outline is read from (drawing_outline.hpp)
+          PkgConfig::dxflib tinyxml2::tinyxml2)

@@ -1,5 +1,7 @@
 #include "geometry/grid.hpp"
 
+#include "geometry/polygon_clip.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -23,10 +25,12 @@ Box UniformGrid::cell(int i, int j) const {
   return {lo, lo + Vec2(spacing, spacing)};
 }
 
-std::vector<double> inside_fraction(const Outline& outline, const UniformGrid& grid) {
-  std::vector<double> fraction(grid.cell_count(), 0.0);
-  // Rectangles tile the outline without overlap, so adding each one's overlap
-  // with the cells it touches gives every cell's inside area exactly once.
+namespace {
+
+// Rectangles tile a rectilinear outline without overlap, so adding each one's
+// overlap with the cells it touches gives every cell's inside area exactly
+// once. This is the sum the comparison's stored results were made with.
+void add_rectangle_areas(const Outline& outline, const UniformGrid& grid, std::vector<double>& area) {
   for (const Box& r : outline.rectangles()) {
     const int i0 = std::max(0, static_cast<int>(std::floor((r.min.x() - grid.origin.x()) / grid.spacing)));
     const int j0 = std::max(0, static_cast<int>(std::floor((r.min.y() - grid.origin.y()) / grid.spacing)));
@@ -34,9 +38,35 @@ std::vector<double> inside_fraction(const Outline& outline, const UniformGrid& g
     const int j1 = std::min(grid.ny - 1, static_cast<int>(std::floor((r.max.y() - grid.origin.y()) / grid.spacing)));
     for (int j = j0; j <= j1; ++j) {
       for (int i = i0; i <= i1; ++i) {
-        fraction[grid.index(i, j)] += overlap_area(r, grid.cell(i, j));
+        area[grid.index(i, j)] += overlap_area(r, grid.cell(i, j));
       }
     }
+  }
+}
+
+// Any outline: the polygon clipped to each row of cells, then that strip to
+// each cell of the row (exact, polygon_clip.cpp). Clipping to the row first
+// keeps each cell's clip to the few corners near it.
+void add_clipped_areas(const Outline& outline, const UniformGrid& grid, std::vector<double>& area) {
+  for (int j = 0; j < grid.ny; ++j) {
+    const Box row_box = grid.cell(0, j);
+    const Ring row = clip_to_band(outline.vertices(), 1, row_box.min.y(), row_box.max.y());
+    if (row.size() < 3) continue;
+    for (int i = 0; i < grid.nx; ++i) {
+      const Box cell = grid.cell(i, j);
+      area[grid.index(i, j)] = std::abs(signed_area(clip_to_band(row, 0, cell.min.x(), cell.max.x())));
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<double> inside_fraction(const Outline& outline, const UniformGrid& grid) {
+  std::vector<double> fraction(grid.cell_count(), 0.0);
+  if (outline.is_rectilinear()) {
+    add_rectangle_areas(outline, grid, fraction);
+  } else {
+    add_clipped_areas(outline, grid, fraction);
   }
   // A cell wholly inside sums to its area only up to round-off (a cell's corners
   // are origin + i h, its area their differences squared): within 1e-9 it is 1, so

@@ -24,7 +24,8 @@ struct UniformGrid {
 };
 
 // Per cell (in `grid.index` order), the fraction of its area inside the
-// outline: 1 inside, 0 outside, in between for cells cut by the outline. Exact.
+// outline: 1 inside, 0 outside, in between for cells cut by the outline, at
+// any angle. Exact up to round-off (a cell within 1e-9 of whole counts as 1).
 std::vector<double> inside_fraction(const Outline& outline, const UniformGrid& grid);
 
 }  // namespace diefill::geometry

@@ -1,5 +1,7 @@
 #include "geometry/outline.hpp"
 
+#include "geometry/polygon_clip.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -27,19 +29,61 @@ std::string edge_text(int i, const Vec2& a, const Vec2& b) {
   return "edge " + std::to_string(i) + " from " + point_text(a) + " to " + point_text(b);
 }
 
-// Do two axis-parallel segments share at least one point?
-bool segments_touch(const Vec2& a0, const Vec2& a1, const Vec2& b0, const Vec2& b1) {
-  const double ax0 = std::min(a0.x(), a1.x()), ax1 = std::max(a0.x(), a1.x());
-  const double ay0 = std::min(a0.y(), a1.y()), ay1 = std::max(a0.y(), a1.y());
-  const double bx0 = std::min(b0.x(), b1.x()), bx1 = std::max(b0.x(), b1.x());
-  const double by0 = std::min(b0.y(), b1.y()), by1 = std::max(b0.y(), b1.y());
-  return ax0 <= bx1 && bx0 <= ax1 && ay0 <= by1 && by0 <= ay1;
-}
-
 double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
   const Vec2 ab = b - a;
   const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
   return (p - (a + t * ab)).norm();
+}
+
+double cross(const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); }
+
+// Does the edge after `d0` (direction `d1`) go on along the same straight line?
+bool goes_straight_on(const Vec2& d0, const Vec2& d1) {
+  return d0.dot(d1) > 0.0 && std::abs(cross(d0, d1)) <= 1e-9 * d0.norm() * d1.norm();
+}
+
+// How two edges that are not neighbours meet, in words for a message ("" when
+// they share no point). Points closer than `tolerance` count as one: corners
+// come from decimal text, so a corner meant to lie on an edge is rarely on it
+// to the last bit.
+std::string how_edges_meet(int i, const Vec2& p0, const Vec2& p1, int j, const Vec2& q0, const Vec2& q1,
+                           double tolerance) {
+  // The corners of either edge that lie on the other.
+  struct Touch {
+    Vec2 at;
+    int corner_of, lies_on;
+  };
+  std::vector<Touch> touches;
+  for (const Vec2& p : {p0, p1}) {
+    if (distance_to_segment(p, q0, q1) <= tolerance) touches.push_back({p, i, j});
+  }
+  for (const Vec2& q : {q0, q1}) {
+    if (distance_to_segment(q, p0, p1) <= tolerance) touches.push_back({q, j, i});
+  }
+  for (size_t a = 0; a < touches.size(); ++a) {
+    for (size_t b = a + 1; b < touches.size(); ++b) {
+      // Two distinct points common to both straight edges: all between them is too.
+      if ((touches[a].at - touches[b].at).norm() > tolerance) {
+        return "overlap along one line from " + point_text(touches[a].at) + " to " + point_text(touches[b].at);
+      }
+    }
+  }
+  if (!touches.empty()) {
+    const Touch& t = touches.front();
+    const bool shared_corner = std::min((t.at - q0).norm(), (t.at - q1).norm()) <= tolerance &&
+                               std::min((t.at - p0).norm(), (t.at - p1).norm()) <= tolerance;
+    if (shared_corner) return "meet at the corner " + point_text(t.at) + ", so the outline pinches there";
+    return "touch: the corner " + point_text(t.at) + " of edge " + std::to_string(t.corner_of) + " lies on edge " +
+           std::to_string(t.lies_on);
+  }
+  // No corner on the other edge: they share a point only by crossing properly.
+  const Vec2 dp = p1 - p0, dq = q1 - q0;
+  const double s0 = cross(dp, q0 - p0), s1 = cross(dp, q1 - p0);
+  const double t0 = cross(dq, p0 - q0), t1 = cross(dq, p1 - q0);
+  if ((s0 < 0.0) != (s1 < 0.0) && (t0 < 0.0) != (t1 < 0.0)) {
+    return "cross at " + point_text(p0 + t0 / (t0 - t1) * dp);
+  }
+  return "";
 }
 
 std::vector<double> sorted_unique(std::vector<double> values) {
@@ -53,8 +97,8 @@ std::vector<double> sorted_unique(std::vector<double> values) {
 Outline::Outline(std::vector<Vec2> vertices, std::vector<EdgeKind> kinds)
     : vertices_(std::move(vertices)), kinds_(std::move(kinds)) {
   const int n = static_cast<int>(vertices_.size());
-  if (n < 4) {
-    throw OutlineError("an outline needs at least 4 corners, got " + std::to_string(n) + ".");
+  if (n < 3) {
+    throw OutlineError("an outline needs at least 3 corners, got " + std::to_string(n) + ".");
   }
   if (static_cast<int>(kinds_.size()) != n) {
     throw OutlineError("an outline of " + std::to_string(n) + " edges needs " + std::to_string(n) +
@@ -66,34 +110,45 @@ Outline::Outline(std::vector<Vec2> vertices, std::vector<EdgeKind> kinds)
     }
   }
   auto vertex = [&](int i) -> const Vec2& { return vertices_[((i % n) + n) % n]; };
+  bounds_.min = bounds_.max = vertices_[0];
+  for (const Vec2& v : vertices_) {
+    bounds_.min = bounds_.min.cwiseMin(v);
+    bounds_.max = bounds_.max.cwiseMax(v);
+  }
+  // Closer than this, two points are one: a nanometre on a metre-sized die,
+  // far below any particle, far above the round-off of decimal corners.
+  const double tolerance = 1e-9 * (bounds_.max - bounds_.min).norm();
 
   for (int i = 0; i < n; ++i) {
     const Vec2 &a = vertex(i), &b = vertex(i + 1);
-    if (a == b) {
+    if ((b - a).norm() <= tolerance) {
       throw OutlineError(edge_text(i, a, b) + " has zero length: remove the repeated corner.");
     }
-    if (a.x() != b.x() && a.y() != b.y()) {
-      throw OutlineError(edge_text(i, a, b) +
-                         " is not axis-parallel: each edge must keep either x or y constant.");
-    }
+    if (a.x() != b.x() && a.y() != b.y()) rectilinear_ = false;
   }
   for (int i = 0; i < n; ++i) {
     // The next edge may go on in the same direction (a split edge, e.g. for a
-    // vent) or turn; going back along the same line folds the outline onto itself.
-    const Vec2 d0 = vertex(i + 1) - vertex(i), d1 = vertex(i + 2) - vertex(i + 1);
-    const double cross = d0.x() * d1.y() - d0.y() * d1.x();
-    if (cross == 0.0 && d0.dot(d1) < 0.0) {
-      throw OutlineError(edge_text((i + 1) % n, vertex(i + 1), vertex(i + 2)) +
+    // vent) or turn; going back along the same line folds the outline onto
+    // itself, which shows as a far end of one edge lying on the other.
+    const Vec2 &a = vertex(i), &b = vertex(i + 1), &c = vertex(i + 2);
+    if (distance_to_segment(a, b, c) <= tolerance || distance_to_segment(c, a, b) <= tolerance) {
+      throw OutlineError(edge_text((i + 1) % n, b, c) +
                          " doubles back over the edge before it: the outline self-intersects.");
     }
   }
   for (int i = 0; i < n; ++i) {
+    const Vec2 &p0 = vertex(i), &p1 = vertex(i + 1);
+    const Vec2 p_min = p0.cwiseMin(p1).array() - tolerance, p_max = p0.cwiseMax(p1).array() + tolerance;
     for (int j = i + 2; j < n; ++j) {
       if (i == 0 && j == n - 1) continue;  // adjacent through the closing vertex
-      if (segments_touch(vertex(i), vertex(i + 1), vertex(j), vertex(j + 1))) {
-        throw OutlineError(edge_text(i, vertex(i), vertex(i + 1)) + " and " +
-                           edge_text(j, vertex(j), vertex(j + 1)) +
-                           " cross or touch: the outline self-intersects.");
+      const Vec2 &q0 = vertex(j), &q1 = vertex(j + 1);
+      if ((q0.cwiseMax(q1).array() < p_min.array()).any() || (q0.cwiseMin(q1).array() > p_max.array()).any()) {
+        continue;  // their bounding boxes are apart
+      }
+      const std::string meeting = how_edges_meet(i, p0, p1, j, q0, q1, tolerance);
+      if (!meeting.empty()) {
+        throw OutlineError(edge_text(i, p0, p1) + " and " + edge_text(j, q0, q1) + " " + meeting +
+                           ": the outline self-intersects. List the corners in order round the die, each once.");
       }
     }
   }
@@ -117,11 +172,24 @@ Outline::Outline(std::vector<Vec2> vertices, std::vector<EdgeKind> kinds)
     edges_.push_back(e);
   }
 
-  bounds_.min = bounds_.max = vertices_[0];
+  // Each edge's straight side: back and on while the neighbours go straight on.
+  auto direction = [&](int i) -> Vec2 { return vertex(i + 1) - vertex(i); };
+  for (int i = 0; i < n; ++i) {
+    int first = i, last = i;
+    while (first != (i + 1) % n && goes_straight_on(direction(first - 1), direction(first))) first = (first - 1 + n) % n;
+    while (last != (first - 1 + n) % n && goes_straight_on(direction(last), direction(last + 1))) last = (last + 1) % n;
+    double length = 0.0;
+    for (int k = first;; k = (k + 1) % n) {
+      length += direction(k).norm();
+      if (k == last) break;
+    }
+    side_lengths_.push_back(length);
+    side_edges_.emplace_back(first, last);
+  }
+
+  if (!rectilinear_) return;  // no rectangles tile a slanted edge
   std::vector<double> xs, ys;
   for (const Vec2& v : vertices_) {
-    bounds_.min = bounds_.min.cwiseMin(v);
-    bounds_.max = bounds_.max.cwiseMax(v);
     xs.push_back(v.x());
     ys.push_back(v.y());
   }
@@ -164,6 +232,10 @@ bool Outline::contains(const Vec2& p) const {
 }
 
 double Outline::area_inside(const Box& box) const {
+  if (!rectilinear_) return area_in_box(vertices_, box);
+  // The rectangle sum for a rectilinear outline: the same numbers to the last
+  // bit as before slanted edges were allowed (regions, the common grid and its
+  // regression results were measured with it).
   double area = 0.0;
   for (const Box& r : rectangles_) area += overlap_area(r, box);
   return area;

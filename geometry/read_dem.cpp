@@ -21,11 +21,22 @@ namespace {
 void refuse_fixed_step_past_contacts(StudySection& t, const DemTimeStep& step, const Powder& powder, const Die& die) {
   if (step.fixed_cycles <= 0) return;
   const Box& fill = powder.fill.region;
-  double floor = -std::numeric_limits<double>::infinity();  // the highest solid edge under the fill region
+  // The highest point of a solid edge under the fill region: of each edge's
+  // part over the fill region's width, the highest point no higher than its
+  // bottom (a horizontal edge: its height; a vertical one has no such part).
+  double floor = -std::numeric_limits<double>::infinity();
   for (const Edge& e : die.outline.edges()) {
-    const bool horizontal = e.a.y() == e.b.y(), solid = e.kind != EdgeKind::atmosphere;
-    const bool under = std::max(e.a.x(), e.b.x()) > fill.min.x() && std::min(e.a.x(), e.b.x()) < fill.max.x();
-    if (horizontal && solid && under && e.a.y() <= fill.min.y()) floor = std::max(floor, e.a.y());
+    if (e.kind == EdgeKind::atmosphere) continue;
+    const Vec2 &left = e.a.x() < e.b.x() ? e.a : e.b, &right = e.a.x() < e.b.x() ? e.b : e.a;
+    const double x0 = std::max(left.x(), fill.min.x()), x1 = std::min(right.x(), fill.max.x());
+    if (!(x0 < x1)) continue;  // not under the fill region
+    auto height_at = [&](double x) {
+      return x == left.x() ? left.y() : x == right.x() ? right.y()
+                                      : left.y() + (x - left.x()) * (right.y() - left.y()) / (right.x() - left.x());
+    };
+    const double y0 = height_at(x0), y1 = height_at(x1);
+    if (std::min(y0, y1) > fill.min.y()) continue;  // above the fill region's bottom
+    floor = std::max(floor, std::min(std::max(y0, y1), fill.min.y()));
   }
   if (!std::isfinite(floor)) return;
   const double phase = step.fixed * static_cast<double>(step.fixed_cycles);  // s
@@ -41,6 +52,18 @@ void refuse_fixed_step_past_contacts(StudySection& t, const DemTimeStep& step, c
                         "dem.time_step.fixed_cycles.",
                         step.fixed_cycles, floor, speed, move, powder.radius_min, powder.radius_min / speed));
   }
+}
+
+// A circle lies in the outline when its centre does and no edge comes nearer
+// than its radius (one part in 1e9 of slack, for a circle that touches a wall).
+bool circle_inside(const Outline& outline, const Circle& c) {
+  if (!outline.contains(c.centre)) return false;
+  for (const Edge& e : outline.edges()) {
+    const Vec2 ab = e.b - e.a;
+    const double t = std::clamp((c.centre - e.a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+    if ((c.centre - (e.a + t * ab)).norm() < c.radius * (1.0 - 1e-9)) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -160,8 +183,7 @@ void check_dem_against_die(const Study& study, const StudyFileContext& context) 
     }
   }
   for (const Circle& c : measure.circles) {
-    const Box bounds{c.centre - Vec2(c.radius, c.radius), c.centre + Vec2(c.radius, c.radius)};
-    if (study.die.outline.area_inside(bounds) < bounds.area() * (1.0 - 1e-9)) {
+    if (!circle_inside(study.die.outline, c)) {
       throw StudyError(fmt::format("{}: dem.measure.circles: the circle at ({}, {}) of radius {} reaches outside the "
                                    "die; a measurement circle must lie wholly inside it.",
                                    context.file, c.centre.x(), c.centre.y(), c.radius));

@@ -27,16 +27,21 @@ std::vector<int> edge_list(StudySection& die, const std::string& key, int edge_c
 }  // namespace
 
 Die read_die(StudySection die) {
-  const toml::array& ring = die.array("outline");
+  const std::optional<DrawnOutline> drawn = read_die_drawing(die);
   std::vector<Vec2> corners;
-  for (const toml::node& n : ring) corners.push_back(die.point(n, "outline", "each corner of the outline"));
-  if (corners.size() < 2 || corners.front() != corners.back()) {
-    die.fail("outline", fmt::format("the outline is not closed: the last corner must repeat the first ({}, {}), "
-                                    "so that the ring of corners is closed.",
-                                    corners.empty() ? 0.0 : corners.front().x(),
-                                    corners.empty() ? 0.0 : corners.front().y()));
+  if (drawn) {
+    corners = drawn->corners;
+  } else {
+    const toml::array& ring = die.array("outline");
+    for (const toml::node& n : ring) corners.push_back(die.point(n, "outline", "each corner of the outline"));
+    if (corners.size() < 2 || corners.front() != corners.back()) {
+      die.fail("outline", fmt::format("the outline is not closed: the last corner must repeat the first ({}, {}), "
+                                      "so that the ring of corners is closed.",
+                                      corners.empty() ? 0.0 : corners.front().x(),
+                                      corners.empty() ? 0.0 : corners.front().y()));
+    }
+    corners.pop_back();
   }
-  corners.pop_back();
   const int edge_count = static_cast<int>(corners.size());
 
   std::vector<EdgeKind> kinds(edge_count, EdgeKind::wall);
@@ -50,6 +55,7 @@ Die read_die(StudySection die) {
   try {
     result.outline = Outline(corners, kinds);
   } catch (const OutlineError& e) {
+    if (drawn) die.fail("drawing", drawn->invalid_outline(e.what()));
     die.fail("outline", e.what());
   }
   if (std::none_of(kinds.begin(), kinds.end(), [](auto k) { return k != EdgeKind::wall; })) {

@@ -69,6 +69,27 @@ Fill read_fill(StudySection s, const Die& die, const Powder& powder) {
   return f;
 }
 
+// A straight side of the die shorter than the largest particle is a feature
+// the particles cannot follow (and a slanted outline's corners come from a
+// drawing, where a slip leaves such a stub). A split edge's parts count
+// together: a vent in a wall is no corner to a particle.
+void refuse_sides_shorter_than_a_particle(StudySection& s, const Outline& outline, double radius_max) {
+  const double diameter = 2.0 * radius_max;
+  for (const Edge& e : outline.edges()) {
+    const double side = outline.side_length(e.index);
+    if (side >= diameter) continue;
+    const auto [first, last] = outline.side_edges(e.index);
+    const std::string edges = first == last ? fmt::format("edge {}", e.index)
+                                            : fmt::format("edges {} to {} (one straight side)", first, last);
+    s.fail("radius_max",
+           fmt::format("die.outline's {} from ({}, {}) to ({}, {}) is {:.4g} m long, shorter than the largest particle's "
+                       "diameter {:.4g} m (2 radius_max): a particle cannot follow it. Lengthen or remove that side, "
+                       "or use smaller particles.",
+                       edges, outline.edges()[first].a.x(), outline.edges()[first].a.y(), outline.edges()[last].b.x(),
+                       outline.edges()[last].b.y(), side, diameter));
+  }
+}
+
 }  // namespace
 
 Powder read_powder(StudySection s, const Die& die) {
@@ -79,6 +100,7 @@ Powder read_powder(StudySection s, const Die& die) {
   if (p.radius_min > p.radius_max) {
     s.fail("radius_min", fmt::format("is larger than radius_max = {}; radius_min must be <= radius_max.", p.radius_max));
   }
+  refuse_sides_shorter_than_a_particle(s, die.outline, p.radius_max);
   // The contact law and its own keys; a key of another law is an error, not ignored.
   p.contact_law = read_model_choice(s, "contact_model", p.contact_law);
   std::visit(

@@ -5,6 +5,7 @@
 // where every default is written once) and takes a key's fallback from there,
 // and ends with finish(), so that an unknown key is refused.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,16 @@
 namespace diefill::geometry {
 
 Die read_die(StudySection die);
+// A die outline read from a drawing (read_drawing.cpp, drawing_outline.hpp).
+struct DrawnOutline {
+  std::vector<Vec2> corners;  // each once, in the drawing's order, in metres
+  std::string source;         // "<path id="die"> (line 4) of dies/die.svg", for messages
+  // The message for an outline that Outline refuses (`what`: OutlineError's).
+  std::string invalid_outline(const std::string& what) const;
+};
+// [die] drawing = { file, units, layer | id }, where the die gives it instead
+// of outline (exactly one of them is allowed); none where it lists corners.
+std::optional<DrawnOutline> read_die_drawing(StudySection& die);
 // A prescribed motion, `key` = { kind = ..., ... } (geometry/motion.hpp); only
 // the keys of its kind are allowed. Absent: no motion.
 Motion read_motion(StudySection& parent, const std::string& key);

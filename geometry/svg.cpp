@@ -58,12 +58,13 @@ std::string die_svg(const Study& study) {
                      c.margin, escape(study.name), outline.area(), study.particle_count(),
                      study.powder.radius_min * 1e3, study.powder.radius_max * 1e3);
 
-  // The die's inside, drawn as the rectangles of its decomposition (the CFD blocks).
-  for (const Box& r : outline.rectangles()) {
-    svg += fmt::format("<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" fill=\"#eef2f7\" "
-                       "stroke=\"#c5cfdc\" stroke-width=\"0.8\" stroke-dasharray=\"3 3\"/>\n",
-                       c.px(r.min.x()), c.py(r.max.y()), r.width() * c.scale, r.height() * c.scale);
+  // The die's inside, drawn as the polygon itself (any angle); its edges are
+  // drawn over it below, each in its kind's style.
+  std::string path;
+  for (const Vec2& v : outline.vertices()) {
+    path += fmt::format("{}{:.2f} {:.2f} ", path.empty() ? "M" : "L", c.px(v.x()), c.py(v.y()));
   }
+  svg += fmt::format("<path d=\"{}Z\" fill=\"#eef2f7\" stroke=\"none\"/>\n", path);
 
   const Box& f = study.powder.fill.region;
   svg += fmt::format("<rect x=\"{:.2f}\" y=\"{:.2f}\" width=\"{:.2f}\" height=\"{:.2f}\" fill=\"url(#hatch)\" "

@@ -11,7 +11,7 @@ from matplotlib.animation import FuncAnimation, PillowWriter
 from matplotlib.collections import PatchCollection
 from matplotlib.patches import Circle
 
-from plotlib import die_edges, draw_die, open_h5, plt, text_attr
+from plotlib import die_edges, die_text, draw_die, open_h5, plt, text_attr
 
 
 def dem_animation(dem_dir, output):
@@ -19,7 +19,7 @@ def dem_animation(dem_dir, output):
     if not frames:
         return
     with open_h5(frames[-1]) as f:
-        study, edges = text_attr(f, "study_name"), die_edges(text_attr(f, "study_text"))
+        study, edges = text_attr(f, "study_name"), die_edges(die_text(f))
     fig, ax = plt.subplots(figsize=(5, 7))
     draw_die(ax, edges)
     disks = PatchCollection([], cmap="viridis", linewidths=0)
@@ -50,7 +50,7 @@ def cfd_animation(compare_dir, output):
     if not series.exists():
         return
     with open_h5(compare_dir / "compare.h5") as f:
-        study, model, edges = text_attr(f, "study_name"), text_attr(f, "model"), die_edges(text_attr(f, "study_text"))
+        study, model, edges = text_attr(f, "study_name"), text_attr(f, "model"), die_edges(die_text(f))
     with open_h5(series) as f:
         times, alpha = f["cfd/time"][:], f["cfd/alpha"][:]
         g = f["grid"].attrs

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 from matplotlib.patches import Circle
 
-from plotlib import die_edges, draw_die, open_h5, plt, save, text_attr
+from plotlib import die_edges, die_text, draw_die, open_h5, plt, save, text_attr
 
 
 def main():
@@ -23,7 +23,7 @@ def main():
     if not frames:
         raise SystemExit(f"{dem}: no DEM frames; run `diefill dem STUDY` first.")
     with open_h5(frames[-1]) as f:
-        study, text, time = text_attr(f, "study_name"), text_attr(f, "study_text"), float(f.attrs["time"])
+        study, text, time = text_attr(f, "study_name"), die_text(f), float(f.attrs["time"])
         dimension = int(f.attrs.get("dimension", 2))
     # The densest packing of equal disks (2D) or spheres (3D) as a reference.
     if dimension == 3:

@@ -12,7 +12,7 @@ import numpy as np
 from matplotlib.collections import LineCollection, PatchCollection
 from matplotlib.patches import Circle
 
-from plotlib import EDGE_STYLE, die_edges, open_h5, plt, text_attr
+from plotlib import EDGE_STYLE, die_edges, die_text, open_h5, plt, text_attr
 
 
 def local_solid_fraction(position, radius, window):
@@ -56,7 +56,7 @@ def main():
         branch = f["contacts/branch"][:]
         normal_force = f["contacts/normal_force"][:]
         time, cycle = float(f.attrs["time"]), int(f.attrs["cycle"])
-        study_name, study_text = text_attr(f, "study_name"), text_attr(f, "study_text")
+        study_name, study_text = text_attr(f, "study_name"), die_text(f)
         dimension = int(f.attrs.get("dimension", 2))
     if dimension == 3:
         # Spheres seen from the front (looking along -z onto the outline's

@@ -38,6 +38,13 @@ def text_attr(h5, name):
     return value.decode() if isinstance(value, bytes) else str(value)
 
 
+def die_text(h5):
+    """The study text to draw the die from: the resolved study where the output
+    has it (its outline holds the corners also when the study file reads them
+    from a drawing), else the study as given."""
+    return text_attr(h5, "study_resolved" if "study_resolved" in h5.attrs else "study_text")
+
+
 def die_edges(study_text):
     """The outline's edges as (a, b, kind), from a study's text."""
     text = "\n".join(line for line in study_text.splitlines() if not line.startswith("# --set"))
@@ -71,6 +78,7 @@ class CompareResult:
         with open_h5(path) as f:
             self.study = text_attr(f, "study_name")
             self.study_text = text_attr(f, "study_text")
+            self.die_text = die_text(f)
             self.model = text_attr(f, "model")
             self.dem_time = float(f.attrs["dem_time"])
             self.cfd_time = float(f.attrs["cfd_time"])
@@ -81,7 +89,7 @@ class CompareResult:
         ny, nx = self.fields["inside_fraction"].shape
         self.extent = (self.origin[0], self.origin[0] + nx * self.spacing,
                        self.origin[1], self.origin[1] + ny * self.spacing)
-        self.edges = die_edges(self.study_text)
+        self.edges = die_edges(self.die_text)
 
     def show(self, ax, name, cmap="viridis", vmin=None, vmax=None, label=""):
         image = ax.imshow(self.fields[name], origin="lower", extent=self.extent, cmap=cmap, vmin=vmin, vmax=vmax,

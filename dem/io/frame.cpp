@@ -18,6 +18,7 @@
 #include <unordered_map>
 
 #include "dem/io/flat_arrays.hpp"
+#include "geometry/study_file.hpp"
 #include "io/atomic_write.hpp"
 #include "io/hdf5.hpp"
 
@@ -258,6 +259,8 @@ void write_frame_hdf5(const std::filesystem::path& dem_dir, const Study& study, 
     f.set_attribute("/", "format", std::string("diefill-dem-frame-1"));
     f.set_attribute("/", "study_name", study.name);
     f.set_attribute("/", "study_text", study.text);
+    // Resolved: the outline's corners also where the study reads them from a drawing (the plots draw the die from it).
+    f.set_attribute("/", "study_resolved", to_toml(study));
     f.set_attribute("/", "dimension", int64_t{dim});
     if constexpr (dim == 3) {
       f.set_attribute("/", "depth", study.die.depth);

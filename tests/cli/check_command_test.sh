@@ -59,8 +59,20 @@ expect_error bad-override "powder.friction = -1" -- check "$model1" --set powder
 expect_error malformed-override "section.key=value" -- check "$model1" --set powder.friction
 printf '[die]\noutline = [[0,0],[1,0],[1,1]]\n' >"$work/open.toml"
 expect_error not-closed "open.toml.*not closed" -- check "$work/open.toml"
-sed 's/\[0.34, 0.25\],  # 7/[0.34, 0.26],  # 7/' "$model1" >"$work/slanted.toml"
-expect_error slanted "slanted.toml:.*edge 7.*not axis-parallel" -- check "$work/slanted.toml"
+# A die with slanted edges is checked and drawn: the summary says which, the SVG
+# draws the die as its polygon.
+hopper="$source_dir/tests/geometry/slanted_hopper.toml"
+"$diefill" check "$hopper" --svg "$work/hopper.svg" >"$work/hopper.out" 2>&1 || fail "hopper: check failed: $(cat "$work/hopper.out")"
+grep -q "Die: 8 edges, area 0.145 m^2, .*, 2 of them slanted" "$work/hopper.out" || fail "hopper: its slanted edges are not said"
+grep -q "Study is valid" "$work/hopper.out" || fail "hopper: no summary"
+grep -q '<path d="M' "$work/hopper.svg" || fail "hopper: the die is not drawn as a polygon"
+# Corner 7 moved left of the feed column's wall: edge 6, now slanted, crosses edge 8.
+sed 's/\[0.34, 0.25\],  # 7/[0.29, 0.25],  # 7/' "$model1" >"$work/crossing.toml"
+expect_error crossing "crossing.toml:.*edge 6 from .* and edge 8 from .* cross at .*the outline self-intersects" -- \
+  check "$work/crossing.toml"
+# The baffle's underside (edge 7, 0.04 m) is shorter than a particle of radius 0.025 m.
+expect_error short-side "powder.radius_max = 0.025: die.outline's edge 7 from .* is 0.04 m long, shorter than the largest particle's diameter 0.05 m" -- \
+  check "$model1" --set powder.radius_max=0.025
 # Drawing onto the study file itself is refused, and the study kept.
 cp "$model1" "$work/keep.toml"
 expect_error svg-onto-study "--svg .*keep.toml: that is the study file itself" -- check "$work/keep.toml" --svg "$work/keep.toml"

@@ -47,6 +47,12 @@ cell_size = 0.01
 using test::expect_error;
 using test::replace;
 
+std::string file_text(const std::string& path) {
+  std::ifstream in(path);
+  EXPECT_TRUE(in) << "cannot read " << path;
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 TEST(StudyFile, LoadsTheValuesItStates) {
   const Study s = parse_study(kValid, "unit.toml");
   EXPECT_EQ(s.name, "unit");
@@ -256,9 +262,49 @@ TEST(StudyFileErrors, OutlineSelfIntersects) {
                {"die.outline", "self-intersects"});
 }
 
-TEST(StudyFileErrors, OutlineEdgeNotAxisParallel) {
-  expect_error(replace(kValid, "[0.2, 0.3], [0, 0.3]", "[0.2, 0.3], [0, 0.35]"),
-               {"die.outline", "edge 2", "not axis-parallel"});
+TEST(StudyFile, SlantedOutlineLoads) {
+  // The top edge slanted from (0.2, 0.3) to (0, 0.35): 0.06 + a triangle of 0.2 x 0.05 / 2.
+  const Study s = parse_study(replace(kValid, "[0.2, 0.3], [0, 0.3]", "[0.2, 0.3], [0, 0.35]"), "slanted.toml");
+  EXPECT_FALSE(s.die.outline.is_rectilinear());
+  EXPECT_NEAR(s.die.outline.area(), 0.065, 1e-15);  // round-off of the shoelace sum
+  // A hopper die from a file: slanted walls, a region touching both, and a
+  // measurement circle whose bounding square, not itself, reaches past a wall.
+  const Study h = load_study(kSource + "/tests/geometry/slanted_hopper.toml");
+  EXPECT_FALSE(h.die.outline.is_rectilinear());
+  EXPECT_NEAR(h.die.outline.area(), 0.145, 1e-15);  // by hand, in the file's header
+  ASSERT_EQ(h.die.regions.size(), 3u);
+  EXPECT_NEAR(h.die.outline.area_inside(h.die.regions[1].box), h.die.regions[1].box.area(), 1e-15);
+  EXPECT_EQ(h.dem.measure.circles.size(), 1u);
+}
+
+TEST(StudyFileErrors, SlantedRegionAndCircleOutsideTheDie) {
+  const std::string hopper = file_text(kSource + "/tests/geometry/slanted_hopper.toml");
+  // The throat widened by 1 mm at its foot reaches past a slanted wall.
+  expect_error(replace(hopper, "throat = { min = [0.10, 0.10]", "throat = { min = [0.099, 0.10]"),
+               {"die.regions.throat", "outside the die"});
+  // The circle 0.0208 m from the wall with a radius of 0.021.
+  expect_error(replace(hopper, "radius = 0.02 }", "radius = 0.021 }"),
+               {"dem.measure.circles", "reaches outside the die"});
+}
+
+TEST(StudyFileErrors, FixedStepSeesASlantedFloor) {
+  // The hopper's walls pass under the fill region's sides, x = 0.02 and 0.28, at
+  // y = 0.25 - 1.5 x 0.02 = 0.22: the highest solid point below it, where the
+  // particles land first.
+  expect_error(file_text(kSource + "/tests/geometry/slanted_hopper.toml"),
+               {"dem.time_step.fixed = 0.1", "land on the edge at y = 0.22 m"},
+               {Override::parse("dem.time_step.fixed=0.1"), Override::parse("dem.time_step.fixed_cycles=500")});
+}
+
+TEST(StudyFileErrors, SideShorterThanAParticle) {
+  // The corner (0, 0.3) cut off by a chamfer 5 mm each way: 7.07 mm long, below a diameter of 10 mm.
+  expect_error(replace(kValid, "[0.2, 0.3], [0, 0.3], [0, 0]]", "[0.2, 0.3], [0.005, 0.3], [0, 0.295], [0, 0]]"),
+               {"powder.radius_max = 0.005", "die.outline's edge 3 from (0.005, 0.3) to (0, 0.295) is 0.007071 m long",
+                "shorter than the largest particle's diameter 0.01 m"});
+  // A 4 mm vent split off a straight side is no corner: the side is what counts.
+  const Study vent = parse_study(replace(kValid, "[0.2, 0], [0.2, 0.3]", "[0.2, 0], [0.2, 0.004], [0.2, 0.3]"),
+                                 "vent.toml");
+  EXPECT_EQ(vent.die.outline.edges().size(), 5u);
 }
 
 TEST(StudyFileErrors, RegionOutsideTheDie) {
