@@ -8,6 +8,8 @@ add_library(diefill_dem_io
   resources.cpp
   wall_output.cpp
   outflow.cpp
+  vtk_files.cpp
+  wall_vtk.cpp
 )
 add_library(diefill::dem_io ALIAS diefill_dem_io)
 target_link_libraries(diefill_dem_io

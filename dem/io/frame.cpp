@@ -9,8 +9,6 @@
 #include <vtkCellData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
-#include <vtkXMLPolyDataWriter.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <numeric>
@@ -18,6 +16,7 @@
 #include <unordered_map>
 
 #include "dem/io/flat_arrays.hpp"
+#include "dem/io/vtk_files.hpp"
 #include "geometry/study_file.hpp"
 #include "io/atomic_write.hpp"
 #include "io/hdf5.hpp"
@@ -94,30 +93,6 @@ const char* ball_columns() {
 template <int dim>
 const char* ball_name() {
   return dim == 2 ? "circles" : "spheres";
-}
-
-void write_polydata(vtkPolyData* data, const std::filesystem::path& path) {
-  const std::filesystem::path temporary = path.string() + ".tmp." + std::to_string(::getpid());
-  vtkNew<vtkXMLPolyDataWriter> writer;
-  writer->SetFileName(temporary.c_str());
-  writer->SetInputData(data);
-  writer->SetDataModeToAppended();
-  writer->EncodeAppendedDataOff();
-  if (writer->Write() != 1) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary, ignored);
-    throw std::runtime_error("cannot write " + path.string() + " (disk full or folder not writable?).");
-  }
-  std::filesystem::rename(temporary, path);
-}
-
-void write_series(const std::filesystem::path& path, const std::string& stem, const std::vector<double>& times) {
-  std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
-  for (size_t k = 0; k < times.size(); ++k) {
-    xml += fmt::format("  <DataSet timestep=\"{}\" file=\"{}_{:06d}.vtp\"/>\n", times[k], stem, k);
-  }
-  xml += "</Collection>\n</VTKFile>\n";
-  io::write_file_atomically(path, xml);
 }
 
 CircleMeasurement measure_ball(const MeasurementCircle& c, const Study&, const Particles<2>& p,

@@ -15,6 +15,7 @@
 #include "dem/io/progress.hpp"
 #include "dem/io/resources.hpp"
 #include "dem/io/wall_output.hpp"
+#include "dem/io/wall_vtk.hpp"
 #include "dem/simulation.hpp"
 #include "geometry/study_file.hpp"
 #include "io/atomic_write.hpp"
@@ -184,7 +185,10 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
     const FrameMeasurements<dim> measured = measure_frame(study, sim.particles(), contacts);
     write_frame_hdf5(dir, study, info, sim.particles(), contacts, measured);
     if (sim.end_reason() != EndReason::running) write_measurement_csvs(dir, info, measured);
-    if (study.dem.output.vtk) write_frame_vtk(dir, info, sim.particles(), contacts, book.frame_times);
+    if (study.dem.output.vtk) {
+      write_frame_vtk(dir, info, sim.particles(), contacts, book.frame_times);
+      write_walls_vtk(dir, info.index, study, sim.walls(), book.frame_times);
+    }
     ++book.next_frame;
     book.last_frame_cycle = sim.cycle();
   };

@@ -24,6 +24,8 @@
 #include <vtkCellData.h>
 #include <vtkPolyData.h>
 #include <vtkXMLPolyDataReader.h>
+#include <vtkIntArray.h>
+#include <vtkCell.h>
 
 namespace diefill::dem {
 namespace {
@@ -147,6 +149,50 @@ TEST(RunStudy, ParticlesThatLeaveAreCountedInEveryFrameAndEndTheirHistories) {
     }
   }
   EXPECT_GT(ended, 0) << "no tracked particle left: the history's NaN samples are untested";
+}
+
+// The wall cells of walls_NNNNNN.vtp with set `set`: their points' x, in file order.
+std::vector<double> wall_points_x(const fs::path& file, int set, int* cells = nullptr) {
+  vtkNew<vtkXMLPolyDataReader> reader;
+  reader->SetFileName(file.c_str());
+  reader->Update();
+  vtkPolyData* data = reader->GetOutput();
+  auto* sets = vtkIntArray::SafeDownCast(data->GetCellData()->GetArray("set"));
+  std::vector<double> xs;
+  int count = 0;
+  for (vtkIdType c = 0; sets && c < data->GetNumberOfCells(); ++c) {
+    if (sets->GetValue(c) != set) continue;
+    ++count;
+    vtkCell* cell = data->GetCell(c);
+    for (vtkIdType k = 0; k < cell->GetNumberOfPoints(); ++k) xs.push_back(data->GetPoint(cell->GetPointId(k))[0]);
+  }
+  if (cells) *cells = count;
+  return xs;
+}
+
+TEST(RunStudy, WallFilesShowEachWallSetWhereItIsInEachFrame) {
+  // The feed shoe (set 1) passes at 0.1 m/s from t = 0.15 s; the die (set 0) stays.
+  const Study study = load_study(std::string(DIEFILL_SOURCE_DIR) + "/studies/feed-shoe.toml",
+                                 {Override::parse("dem.end.time=0.3"), Override::parse("dem.output.vtk=true"),
+                                  Override::parse("dem.output.frame_interval=0.1")});
+  const fs::path dir = fresh_dir("walls");
+  const RunSummary summary = run_study(study, {dir, false, true});
+  ASSERT_EQ(summary.frames, 4);
+  EXPECT_TRUE(fs::exists(dir / "vtk" / "walls.pvd"));
+  const fs::path first = dir / "vtk" / fmt_frame("walls", 0), last = dir / "vtk" / fmt_frame("walls", 3);
+  const double t_last = io::Hdf5File::open_read(frame_path(dir, 3)).double_attribute("/", "time");
+  int shoe_cells = 0, die_cells = 0, open_cells = 0;
+  const auto shoe_before = wall_points_x(first, 1, &shoe_cells), shoe_after = wall_points_x(last, 1);
+  const auto die_before = wall_points_x(first, 0, &die_cells), die_after = wall_points_x(last, 0);
+  wall_points_x(last, -1, &open_cells);
+  EXPECT_EQ(shoe_cells, 3);  // a box open at the bottom
+  EXPECT_EQ(die_cells + open_cells, static_cast<int>(study.die.outline.edges().size()));
+  ASSERT_EQ(shoe_before.size(), shoe_after.size());
+  for (std::size_t k = 0; k < shoe_before.size(); ++k) {
+    // Points are single precision in the file: 1e-6 m at these coordinates.
+    EXPECT_NEAR(shoe_after[k] - shoe_before[k], 0.1 * (t_last - 0.15), 1e-6) << "point " << k;
+  }
+  EXPECT_EQ(die_before, die_after);
 }
 
 std::vector<double> final_positions(const fs::path& dir, int frames) {
