@@ -201,6 +201,10 @@ DemFrame read_dem_frame(const fs::path& dem_dir, double time) {
   frame.index = static_cast<int>(f.integer_attribute("/", "frame"));
   frame.time = f.double_attribute("/", "time");
   frame.cycle = static_cast<long>(f.integer_attribute("/", "cycle"));
+  if (f.has_attribute("/", "particles_departed")) {
+    frame.particles_departed = static_cast<long>(f.integer_attribute("/", "particles_departed"));
+    frame.mass_departed = f.double_attribute("/", "mass_departed");
+  }
   if (frame.dimension == 2) {
     read_particles(f, chosen, frame.particles);
     read_contacts(f, chosen, frame.contacts);

@@ -24,6 +24,9 @@ struct DemFrame {
   dem::Particles<3> particles_3d;
   std::vector<dem::ContactRecord<3>> contacts_3d;
   double depth = 0.0, period_z = 0.0;
+  // What had left through the open edges by this frame (0 in frames of earlier versions).
+  long particles_departed = 0;
+  double mass_departed = 0.0;
 
   double max_radius() const;
 };

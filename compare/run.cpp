@@ -97,7 +97,7 @@ CompareSummary run_compare(const Study& study, CompareOptions o) {
   summary.metrics.dem_replicates = replicate_spread(seeds, runs);
   Provenance provenance{study.name, study.text, o.model,   dem.path,  cfd.case_dir,
                         dem.time,   cfd.time,   dem_state, cfd_state, start_mass(read_dem_frame(o.dem_dir, 0.0)),
-                        info ? info->start_mass : 0.0, to_toml(study)};
+                        info ? info->start_mass : 0.0, dem.mass_departed, to_toml(study)};
   // Held while the comparison is written: two compares into one folder would mix. Taken
   // only now, so a comparison refused above leaves no folder behind.
   const io::OutputFolder folder(o.out_dir, io::this_command(), [](const std::filesystem::path& dir) {

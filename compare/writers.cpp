@@ -147,6 +147,7 @@ nlohmann::json metrics_json(const Metrics& m, const Provenance& p, const GridFie
           {"rest", {{"dem", rest(p.dem_rest)}, {"cfd", rest(p.cfd_rest)}}},
           {"start_mass", {{"dem", number(p.dem_start_mass)},
                           {"cfd", p.cfd_start_mass > 0.0 ? number(p.cfd_start_mass) : nlohmann::json("n/a")}}},
+          {"dem_mass_departed", number(p.dem_mass_departed)},
           {"grid", {{"nx", f.grid.nx}, {"ny", f.grid.ny}, {"spacing", f.grid.spacing},
                     {"origin", {f.grid.origin.x(), f.grid.origin.y()}}}},
           {"regions", regions},

@@ -20,6 +20,8 @@ struct Provenance {
   // The powder each run started with (2D: kg per metre of thickness; 3D: kg):
   // the DEM's first frame, the CFD case's start column (0: not the powder).
   double dem_start_mass = 0.0, cfd_start_mass = 0.0;
+  // The DEM's powder that had left through open edges by the compared frame.
+  double dem_mass_departed = 0.0;
   // The study as resolved (to_toml): the outline's corners even where the
   // study file reads them from a drawing, for the plots.
   std::string study_resolved;

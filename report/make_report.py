@@ -117,7 +117,10 @@ def compared_state(m):
         threshold = f" (rest below {fmt(r.get('threshold'))})" if r.get("threshold") else ""
         rows.append((html.escape(label), fmt(inputs.get(time_key)), ended, state,
                      f"{fmt(r.get('rms_speed'))}{threshold}", fmt(mass.get(method))))
-    return table(rows, ["method", "compared at (s)", "run ended", "state", "rms speed (m/s)", "start mass"])
+    departed = m.get("dem_mass_departed") or 0
+    note = (f"<p>By the compared time {fmt(departed)} of the DEM's powder had left through the die's open edges "
+            "(removed from the run); the DEM's fields are of what stayed.</p>") if departed else ""
+    return table(rows, ["method", "compared at (s)", "run ended", "state", "rms speed (m/s)", "start mass"]) + note
 
 
 def verdict_table(items):
