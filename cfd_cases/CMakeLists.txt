@@ -2,6 +2,8 @@
 # models' templates (cfd_cases/templates/), running and watching a case.
 add_library(diefill_cfd_cases
   block_mesh.cpp
+  snappy_mesh.cpp
+  mesh_check.cpp
   templates.cpp
   models.cpp
   models/interfoam.cpp

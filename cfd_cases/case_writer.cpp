@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -134,6 +135,11 @@ StartFill plan_start(const Study& study, const ModelSetup& setup, const BlockMes
   return plan_start_fill(mesh, region, solid, setup.start_solid_fraction);
 }
 
+BlockMesh case_cells(const Study& study) {
+  if (study.die.outline.is_rectilinear()) return plan_block_mesh(study.die.outline, study.cfd.cell_size, case_depth(study));
+  return plan_snappy_mesh(study.die.outline, study.cfd.cell_size, case_depth(study)).cells_inside;
+}
+
 double case_depth(const Study& study) { return study.die.periodic_depth ? 0.0 : study.die.depth; }
 
 std::string case_geometry(const Study& study) {
@@ -148,7 +154,10 @@ CaseInfo write_case(const Study& study, const std::string& model_name, const fs:
   const Model& model = find_model(model_name);
   if (options.processors < 1) throw std::invalid_argument("write_case: processors must be >= 1.");
   const ModelSetup setup = model.setup(study);
-  const BlockMesh mesh = plan_block_mesh(study.die.outline, study.cfd.cell_size, case_depth(study));
+  const bool snapped = !study.die.outline.is_rectilinear();
+  const std::optional<SnappyMesh> snappy =
+      snapped ? std::optional(plan_snappy_mesh(study.die.outline, study.cfd.cell_size, case_depth(study))) : std::nullopt;
+  const BlockMesh mesh = snapped ? snappy->cells_inside : plan_block_mesh(study.die.outline, study.cfd.cell_size, case_depth(study));
 
   Variables v = setup.variables;
   v["study_name"] = study.name;
@@ -175,6 +184,13 @@ CaseInfo write_case(const Study& study, const std::string& model_name, const fs:
   v["rest_control"] = stop_at_rest ? rest_control(rest_after, study.cfd_rest_speed())
                                    : "    // No stop at rest: the run goes on to endTime.";
   v["default_values"] = indented(setup.default_values, 4);
+  v["mesh_steps"] = !snapped ? "runApplication blockMesh"
+                  : fmt::format("# Slanted edges: blockMesh makes the background box, snappyHexMesh castellates it on\n"
+                                "# constant/triSurface/die.stl{}, createPatch names the patches.\n"
+                                "runApplication blockMesh\nrunApplication snappyHexMesh -overwrite\n{}"
+                                "runApplication createPatch -overwrite",
+                                snappy->two_d ? ", extrudeMesh makes it one cell thick" : "",
+                                snappy->two_d ? "runApplication extrudeMesh\n" : "");
   v["solver_steps"] = options.processors > 1
                           ? "runApplication decomposePar -force\n"
                             "# OpenMPI refuses to run as root unless told to; harmless otherwise.\n"
@@ -185,9 +201,21 @@ CaseInfo write_case(const Study& study, const std::string& model_name, const fs:
 
   prepare_folder(case_dir);
   render_templates(model.name, case_dir, v);
-  io::write_file_atomically(case_dir / "system" / "blockMeshDict",
-                            foam_header("dictionary", "system", "blockMeshDict", study, model.name) + block_mesh_dict(mesh) +
-                                "\n// ************************************************************************* //\n");
+  auto write_dictionary = [&](const std::string& name, const std::string& body) {
+    io::write_file_atomically(case_dir / "system" / name,
+                              foam_header("dictionary", "system", name, study, model.name) + body +
+                                  "\n// ************************************************************************* //\n");
+  };
+  if (!snapped) {
+    write_dictionary("blockMeshDict", block_mesh_dict(mesh));
+  } else {
+    write_dictionary("blockMeshDict", background_block_mesh_dict(*snappy));
+    fs::create_directories(case_dir / "constant" / "triSurface");
+    io::write_file_atomically(case_dir / "constant" / "triSurface" / "die.stl", die_surface_stl(study.die.outline, *snappy));
+    write_dictionary("snappyHexMeshDict", snappy_hex_mesh_dict(*snappy));
+    if (snappy->two_d) write_dictionary("extrudeMeshDict", extrude_mesh_dict(*snappy));
+    write_dictionary("createPatchDict", create_patch_dict(*snappy));
+  }
   io::write_file_atomically(case_dir / kStudyFile, to_toml(study));
   io::write_file_atomically(case_dir / "case.foam", "");  // for VTK's and ParaView's OpenFOAM reader
 
@@ -204,6 +232,7 @@ CaseInfo write_case(const Study& study, const std::string& model_name, const fs:
   info.processors = options.processors;
   info.stop_at_rest = stop_at_rest;
   info.two_d = mesh.two_d;
+  info.snapped = snapped;
   info.rest_speed = study.cfd_rest_speed();
   info.rest_after = rest_after;
   info.rest_window = study.cfd.rest_window;
@@ -229,6 +258,7 @@ CaseInfo write_case(const Study& study, const std::string& model_name, const fs:
                          {"rest_window", info.rest_window},
                          {"two_d", mesh.two_d},
                          {"geometry", case_geometry(study)}};
+  if (snapped) j["mesh"] = "snappyHexMesh";  // absent: blockMesh (and so in every case written before)
   j["constants"] = model_constants(study, model_name);
   io::write_file_atomically(case_dir / kCaseFile, j.dump(2) + "\n");
   return info;
@@ -252,6 +282,7 @@ CaseInfo read_case_info(const fs::path& case_dir) {
   info.start_solid_area = j.value("start_solid_area", 0.0);
   info.start_mass = j.value("start_mass", 0.0);
   info.two_d = j.value("two_d", true);
+  info.snapped = j.value("mesh", std::string("blockMesh")) == "snappyHexMesh";
   info.stop_at_rest = j.value("stop_at_rest", false);
   info.rest_speed = j.value("rest_speed", 0.0);
   info.rest_after = j.value("rest_after", 0.0);

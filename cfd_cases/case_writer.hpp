@@ -1,6 +1,8 @@
 #pragma once
 // Study -> an ordinary OpenFOAM case folder that runs with OpenFOAM alone
-// (./Allrun): system/blockMeshDict from the die outline, the model's templates
+// (./Allrun): system/blockMeshDict from the die outline (a rectilinear one;
+// with slanted edges the background box, the die's STL surface and the
+// snappyHexMesh, extrudeMesh and createPatch dictionaries), the model's templates
 // filled from the study, the resolved study in diefill-study.toml, and a
 // summary for readers in diefill-case.json.
 
@@ -9,6 +11,7 @@
 
 #include "cfd_cases/block_mesh.hpp"
 #include "cfd_cases/models.hpp"
+#include "cfd_cases/snappy_mesh.hpp"
 #include "cfd_cases/start_fill.hpp"
 #include "geometry/study.hpp"
 
@@ -39,6 +42,7 @@ struct CaseInfo {
   // The stop at rest (cfd.stop_at_rest, the rest speed, rest_after and rest_window as resolved).
   bool stop_at_rest = false;
   bool two_d = true;  // one cell thick, front and back empty (case_depth 0)
+  bool snapped = false;  // meshed by snappyHexMesh (slanted edges); `cells` is then the estimate case_cells gives
   double rest_speed = 0.0, rest_after = 0.0, rest_window = 0.0;  // m/s, s, s
 };
 
@@ -52,6 +56,11 @@ double case_depth(const Study& study);
 // What the case stands for, in words: "2D", "2D, a slice of the DEM's periodic
 // depth" or "3D, front and back walls".
 std::string case_geometry(const Study& study);
+
+// The case's cells as the start fill and the cell count see them: blockMesh's
+// plan for a rectilinear outline (exact), else the snappyHexMesh background's
+// cells whose centre lies inside the outline (snappy_mesh.hpp).
+BlockMesh case_cells(const Study& study);
 
 // Whether `dir` holds a case DieFill wrote (its diefill-study.toml).
 bool is_case_folder(const std::filesystem::path& dir);

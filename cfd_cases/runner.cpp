@@ -15,6 +15,7 @@
 #include <sstream>
 #include <thread>
 
+#include "cfd_cases/mesh_check.hpp"
 #include "cfd_cases/resources.hpp"
 #include "io/duration_text.hpp"
 #include "io/stop_request.hpp"
@@ -377,11 +378,24 @@ RunSummary run_case(const CaseInfo& info, const RunOptions& options) {
     summary.tools.push_back({log_name, run_tool(info.dir, command, log_name)});
   };
   step({"blockMesh"}, "blockMesh");
+  // A die with slanted edges: blockMesh made the background box (snappy_mesh.hpp);
+  // the case's files decide, as its Allrun does.
+  const bool snapped = fs::exists(info.dir / "system" / "snappyHexMeshDict");
+  if (snapped) {
+    step({"snappyHexMesh", "-overwrite"}, "snappyHexMesh");
+    if (info.two_d) step({"extrudeMesh"}, "extrudeMesh");
+    step({"createPatch", "-overwrite"}, "createPatch");
+  }
   step({"checkMesh"}, "checkMesh");
   // checkMesh exits 0 even when a check fails: its summary line decides.
   const std::string check = read_text(info.dir / "log.checkMesh");
-  if (check.find("Mesh OK.") == std::string::npos) {
-    fail(info.dir, "checkMesh", "checkMesh", "no \"Mesh OK.\"", "the generated mesh failed a check");
+  if (!mesh_ok(check)) {
+    const std::vector<std::string> failed = failed_mesh_checks(check);
+    throw CfdRunError(fmt::format("checkMesh failed in {} (no \"Mesh OK.\"): the mesh {} made failed {}:\n  | {}\nFull log: {}",
+                                  info.dir.string(), snapped ? "snappyHexMesh" : "blockMesh",
+                                  failed.empty() ? "a check" : "these checks",
+                                  failed.empty() ? "(no check marked ***; see the log)" : fmt::format("{}", fmt::join(failed, "\n  | ")),
+                                  (info.dir / "log.checkMesh").string()));
   }
   copy_folder(info.dir / "0.orig", info.dir / "0");  // the tutorials' restore0Dir
   step({"setFields"}, "setFields");

@@ -1,5 +1,6 @@
 #pragma once
-// Running a written case: blockMesh, checkMesh, setFields, cell centres and
+// Running a written case: blockMesh (and, for a die with slanted edges,
+// snappyHexMesh, extrudeMesh in 2D, createPatch), checkMesh, setFields, cell centres and
 // volumes, the solver (serial, or decomposePar + mpirun + reconstructPar),
 // each tool's output kept in the case as log.TOOL. The solver's log is read
 // while it runs for progress and for the signs of a failing run (a Courant

@@ -64,13 +64,7 @@ void print_start_masses(const Study& s) {
   const double dem_mass = dem_solid * s.powder.density * depth;
   fmt::print("Starting powder mass{}:\n", s.die.is_3d() ? "" : " (per metre of thickness)");
   fmt::print("  {:<10} {:.6g} {} ({} particles as generated)\n", "DEM", dem_mass, unit, s.particle_count());
-  if (!s.die.outline.is_rectilinear()) {
-    // The CFD start is planned on the case's own mesh, which no block plan here describes.
-    fmt::print("  {:<10} planned on the case's mesh of the slanted outline, when diefill cfd writes it\n",
-               fmt::join(s.cfd.models, ", "));
-    return;
-  }
-  const cfd::BlockMesh mesh = cfd::plan_block_mesh(s.die.outline, s.cfd.cell_size, cfd::case_depth(s));
+  const cfd::BlockMesh mesh = cfd::case_cells(s);
   for (const std::string& name : s.cfd.models) {
     const cfd::ModelSetup setup = cfd::find_model(name).setup(s);
     const cfd::StartFill start = cfd::plan_start(s, setup, mesh, dem_solid);
@@ -88,14 +82,10 @@ void print_start_masses(const Study& s) {
 
 // The CFD cases' size: a rectilinear outline's blockMesh plan here; a slanted
 // one's mesh is made when its case is written.
+// The case's cells as diefill cfd will mesh them (blockMesh, or the cells of the
+// background that lie inside a slanted outline) and the memory a case takes.
 void print_cfd_mesh(const Study& s) {
-  if (!s.die.outline.is_rectilinear()) {
-    fmt::print("CFD: models {}, cell size {:g} m ({}), end time {:g} s; the outline has slanted edges: a case's "
-               "cells and memory are known once diefill cfd meshes it\n",
-               fmt::join(s.cfd.models, ", "), s.cfd.cell_size, cfd::case_geometry(s), s.cfd.end_time);
-    return;
-  }
-  const cfd::BlockMesh mesh = cfd::plan_block_mesh(s.die.outline, s.cfd.cell_size, cfd::case_depth(s));
+  const cfd::BlockMesh mesh = cfd::case_cells(s);
   fmt::print("CFD: models {}, cell size {:g} m, {} cells ({}), end time {:g} s; about {} of memory a case, "
              "{} available\n", fmt::join(s.cfd.models, ", "), s.cfd.cell_size, mesh.cell_count(), cfd::case_geometry(s),
              s.cfd.end_time, io::gib(cfd::case_memory(mesh.cell_count(), 1)), io::gib(io::available_memory()));

@@ -7,11 +7,43 @@
 
 namespace diefill::compare {
 
+double clipped_area(const std::vector<geometry::Vec2>& polygon, const geometry::Box& box) {
+  std::vector<geometry::Vec2> ring = polygon, next;
+  // Clip by each side of the box in turn: keep what lies on the box's side of
+  // the line `coordinate(axis) = bound` (`below`: coordinate <= bound).
+  auto clip = [&](int axis, double bound, bool below) {
+    next.clear();
+    auto inside = [&](const geometry::Vec2& p) { return below ? p[axis] <= bound : p[axis] >= bound; };
+    for (size_t k = 0; k < ring.size(); ++k) {
+      const geometry::Vec2& a = ring[k];
+      const geometry::Vec2& b = ring[(k + 1) % ring.size()];
+      if (inside(a)) next.push_back(a);
+      if (inside(a) != inside(b)) next.push_back(a + (b - a) * ((bound - a[axis]) / (b[axis] - a[axis])));
+    }
+    ring.swap(next);
+  };
+  clip(0, box.min.x(), false);
+  clip(0, box.max.x(), true);
+  clip(1, box.min.y(), false);
+  clip(1, box.max.y(), true);
+  double twice = 0.0;
+  for (size_t k = 0; k < ring.size(); ++k) {
+    const geometry::Vec2& a = ring[k];
+    const geometry::Vec2& b = ring[(k + 1) % ring.size()];
+    twice += a.x() * b.y() - b.x() * a.y();
+  }
+  return 0.5 * std::abs(twice);
+}
+
 CellMapping::CellMapping(const std::vector<geometry::Box>& cells, const geometry::UniformGrid& g,
-                         const std::vector<double>& depth_share)
+                         const std::vector<double>& depth_share,
+                         const std::vector<std::vector<geometry::Vec2>>& sections)
     : covered_(static_cast<size_t>(g.cell_count()), 0.0) {
   if (!depth_share.empty() && depth_share.size() != cells.size()) {
     throw std::invalid_argument("CellMapping: one depth share per cell, or none.");
+  }
+  if (!sections.empty() && sections.size() != cells.size()) {
+    throw std::invalid_argument("CellMapping: one cross-section per cell, or none.");
   }
   for (size_t c = 0; c < cells.size(); ++c) {
     const geometry::Box& b = cells[c];
@@ -22,7 +54,8 @@ CellMapping::CellMapping(const std::vector<geometry::Box>& cells, const geometry
     const int j1 = std::min(g.ny - 1, static_cast<int>(std::floor((b.max.y() - g.origin.y()) / g.spacing)));
     for (int j = j0; j <= j1; ++j) {
       for (int i = i0; i <= i1; ++i) {
-        const double overlap = geometry::overlap_area(b, g.cell(i, j));
+        const bool polygon = !sections.empty() && !sections[c].empty();
+        const double overlap = polygon ? clipped_area(sections[c], g.cell(i, j)) : geometry::overlap_area(b, g.cell(i, j));
         // Slivers from coordinates read back in single precision are not overlaps.
         if (overlap <= 1e-6 * g.cell_area()) continue;
         const double a = overlap * share;

@@ -1,5 +1,6 @@
 #pragma once
-// Mapping cell data of a rectilinear CFD mesh onto the compare grid.
+// Mapping cell data of a CFD mesh onto the compare grid: box cells (blockMesh,
+// castellated snappyHexMesh) and cells whose cross-section is a polygon.
 //
 // The mapping is conservative: each grid cell gets the area-weighted average
 // (3D: volume-weighted, through the depth) of the CFD cells overlapping it, so integrals are preserved (sum of value x
@@ -17,14 +18,23 @@
 
 namespace diefill::compare {
 
+// Area of the part of `polygon` inside `box` (Sutherland-Hodgman: the clip
+// window is convex, so the clipped ring's area is exact even for a concave polygon).
+double clipped_area(const std::vector<geometry::Vec2>& polygon, const geometry::Box& box);
+
 class CellMapping {
  public:
   // `cells`: each CFD cell's extent in x and y (blockMesh cells are axis-aligned
   // rectangles). `depth_share`: each cell's z extent over the mesh's, so that a
   // 3D mesh maps to its averages over the depth (its volume-weighted column
   // averages); empty: every cell spans the whole depth (a 2D mesh).
+  // `sections`: where a cell's cross-section in x-y is not its box (a cell cut
+  // by a slanted face), that polygon, counter-clockwise or not; an empty
+  // polygon, or none at all, for a box cell. A polygon's overlap with a grid
+  // cell is its clipped area, exact for any simple polygon.
   CellMapping(const std::vector<geometry::Box>& cells, const geometry::UniformGrid& grid,
-              const std::vector<double>& depth_share = {});
+              const std::vector<double>& depth_share = {},
+              const std::vector<std::vector<geometry::Vec2>>& sections = {});
 
   // Per grid cell, the area- (3D: volume-) weighted average of `values` (one
   // per CFD cell); NaN where no CFD cell overlaps.

@@ -107,7 +107,7 @@ GridFields build_grid_fields(const Study& study, const DemFrame& dem, const CfdR
   };
 
   // CFD: one mapping for every field.
-  const CellMapping mapping(cfd.cells, f.grid, cfd.depth_share);
+  const CellMapping mapping(cfd.cells, f.grid, cfd.depth_share, cfd.sections);
   f.cfd_alpha = mapping.apply(require(cfd, phases.powder_field));
   std::vector<double> mixture(cfd.cells.size());
   const auto& alpha = require(cfd, phases.powder_field);

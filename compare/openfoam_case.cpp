@@ -1,6 +1,7 @@
 #include "compare/openfoam_case.hpp"
 
 #include <fmt/format.h>
+#include <vtkCell.h>
 #include <vtkCellData.h>
 #include <vtkDataArray.h>
 #include <vtkDoubleArray.h>
@@ -8,6 +9,7 @@
 #include <vtkMultiBlockDataSet.h>
 #include <vtkNew.h>
 #include <vtkOpenFOAMReader.h>
+#include <vtkPoints.h>
 #include <vtkPOpenFOAMReader.h>
 #include <vtkUnstructuredGrid.h>
 
@@ -44,6 +46,35 @@ double latest_time(const fs::path& dir) {
     if (entry.is_directory() && !name.empty() && *end == '\0') latest = std::max(latest, t);
   }
   return latest;
+}
+
+// A cell's cross-section in x-y where it is not the cell's box: the polygon of
+// its face that lies in the plane z = z_low (a 2D case's back face, a 3D
+// prism's bottom). Empty for a box (its area is the box's) or where no face lies there.
+std::vector<geometry::Vec2> slanted_section(vtkCell* cell, const geometry::Box& box, double z_low) {
+  if (!cell || cell->GetCellDimension() != 3) return {};
+  const double tolerance = 1e-9 * std::max(box.width(), box.height());
+  for (int f = 0; f < cell->GetNumberOfFaces(); ++f) {
+    vtkCell* face = cell->GetFace(f);
+    vtkPoints* points = face ? face->GetPoints() : nullptr;
+    if (!points || points->GetNumberOfPoints() < 3) continue;
+    std::vector<geometry::Vec2> ring;
+    bool flat = true;
+    for (vtkIdType k = 0; k < points->GetNumberOfPoints() && flat; ++k) {
+      double p[3];
+      points->GetPoint(k, p);
+      flat = std::abs(p[2] - z_low) <= tolerance;
+      ring.emplace_back(p[0], p[1]);
+    }
+    if (!flat) continue;
+    double twice = 0.0;
+    for (size_t k = 0; k < ring.size(); ++k) {
+      twice += ring[k].x() * ring[(k + 1) % ring.size()].y() - ring[(k + 1) % ring.size()].x() * ring[k].y();
+    }
+    // Within round-off of its box: a box cell, mapped as one.
+    return std::abs(0.5 * std::abs(twice) - box.area()) <= 1e-9 * box.area() ? std::vector<geometry::Vec2>{} : ring;
+  }
+  return {};
 }
 
 }  // namespace
@@ -132,6 +163,7 @@ CfdResult read_openfoam_case(const fs::path& case_dir, double time) {
   const vtkIdType n = mesh->GetNumberOfCells();
   result.cells.resize(static_cast<size_t>(n));
   result.depth_share.resize(static_cast<size_t>(n));
+  result.sections.resize(static_cast<size_t>(n));
   double z_min = INFINITY, z_max = -INFINITY;
   for (vtkIdType c = 0; c < n; ++c) {
     double b[6];
@@ -142,6 +174,7 @@ CfdResult read_openfoam_case(const fs::path& case_dir, double time) {
                                            "constant/polyMesh/points?).", case_dir.string(), c));
     }
     result.cells[static_cast<size_t>(c)] = {{b[0], b[2]}, {b[1], b[3]}};
+    result.sections[static_cast<size_t>(c)] = slanted_section(mesh->GetCell(c), result.cells[static_cast<size_t>(c)], b[4]);
     result.depth_share[static_cast<size_t>(c)] = b[5] - b[4];
     z_min = std::min(z_min, b[4]);
     z_max = std::max(z_max, b[5]);

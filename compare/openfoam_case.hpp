@@ -18,6 +18,10 @@ struct CfdResult {
   double time = 0.0;
   bool decomposed = false;
   std::vector<geometry::Box> cells;  // each cell's x-y extent
+  // Where a cell's x-y cross-section is not that box (a face cut it at a
+  // slant), the polygon of its lowest face normal to z; empty for a box cell.
+  // A 3D cell with no such face (a snapped polyhedron) is taken as its box.
+  std::vector<std::vector<geometry::Vec2>> sections;
   // Each cell's z extent over the mesh's (1 in a 2D case, one cell thick): a 3D
   // case is compared through its averages over the depth, each cell weighted by it.
   std::vector<double> depth_share;

@@ -48,9 +48,19 @@ CfdSettings read_cfd(StudySection s, const Die& die) {
   if (s.has("fill_region")) {
     c.fill_region = s.box("fill_region", "the CFD start region");
     const double inside = die.outline.area_inside(*c.fill_region);
-    if (inside < c.fill_region->area() * (1.0 - 1e-9)) {
+    const Box bounds = die.outline.bounding_box();
+    if (die.outline.is_rectilinear() && inside < c.fill_region->area() * (1.0 - 1e-9)) {
       s.fail("fill_region", fmt::format("the CFD start region reaches outside the die: only {:.4g} of its {:.4g} m^2 "
                                         "lie inside the outline. Move it inside.", inside, c.fill_region->area()));
+    }
+    // A box cannot follow a slanted wall: it may reach past one (only the cells
+    // inside the die are filled), but not past the die's bounding box.
+    if (!die.outline.is_rectilinear() &&
+        (!(inside > 0.0) || overlap_area(*c.fill_region, bounds) < c.fill_region->area() * (1.0 - 1e-9))) {
+      s.fail("fill_region", fmt::format("the CFD start region must lie within the die's bounding box [{:g}, {:g}] x "
+                                        "[{:g}, {:g}] m and overlap the die (a die with slanted edges: the cells of the "
+                                        "die inside the box are filled).", bounds.min.x(), bounds.max.x(),
+                                        bounds.min.y(), bounds.max.y()));
     }
   }
   s.finish();

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -16,6 +17,7 @@
 #include "cfd_cases/block_mesh.hpp"
 #include "cfd_cases/case_writer.hpp"
 #include "cfd_cases/field_file.hpp"
+#include "cfd_cases/mesh_check.hpp"
 #include "cfd_cases/models.hpp"
 #include "cfd_cases/powder_motion.hpp"
 #include "cfd_cases/runner.hpp"
@@ -265,7 +267,10 @@ TEST(CaseWriter, RefusesToOverwriteAFolderItDidNotWrite) {
 // fraction times the area of the mesh cells whose centre lies in its box,
 // cells read from the blockMeshDict's hexes (uniform cells per hex), times the
 // phase density. Independent of the planner: it reads only the written files.
-double case_start_mass(const fs::path& dir, const std::string& powder_field, double phase_density, double depth) {
+// A snappyHexMesh case's blockMeshDict is the background box: only its cells whose
+// centre lies inside the die are meshed (snappy_mesh.hpp), so only those count.
+double case_start_mass(const fs::path& dir, const std::string& powder_field, double phase_density, double depth,
+                       const geometry::Outline& outline) {
   const ParsedDict mesh = parse_dict(read(dir / "system/blockMeshDict"));
   const std::string fields = read(dir / "system/setFieldsDict");
   const std::regex region(R"(box \(([-0-9.e]+) ([-0-9.e]+) -1e3\) \(([-0-9.e]+) ([-0-9.e]+) 1e3\);\s*fieldValues\s*\(([^)]*)\))");
@@ -284,7 +289,9 @@ double case_start_mass(const fs::path& dir, const std::string& powder_field, dou
       for (int i = 0; i < h.n[0]; ++i) {
         for (int j = 0; j < h.n[1]; ++j) {
           const double cx = lo[0] + (i + 0.5) * w, cy = lo[1] + (j + 0.5) * hgt;
-          if (cx >= x0 && cx <= x1 && cy >= y0 && cy <= y1) mass += std::stod(alpha[1]) * w * hgt;
+          if (cx >= x0 && cx <= x1 && cy >= y0 && cy <= y1 && outline.contains({cx, cy})) {
+            mass += std::stod(alpha[1]) * w * hgt;
+          }
         }
       }
     }
@@ -309,12 +316,107 @@ TEST(StartMass, EveryPowderModelStartsWithTheDemsMassOnEveryShippedStudy) {
       fs::remove_all(dir);
       const CaseInfo info = write_case(s, m.name, dir, {1, dem::generated_solid_area(s)});
       const double depth = s.die.is_3d() ? s.die.depth : 1.0;
-      const double mass = case_start_mass(dir, m.powder_field, info.powder_density, depth);
+      const double mass = case_start_mass(dir, m.powder_field, info.powder_density, depth, s.die.outline);
       EXPECT_NEAR(mass / dem_mass, 1.0, 0.01) << s.name << " " << m.name;
       EXPECT_NEAR(info.start_mass / dem_mass, 1.0, 0.01) << s.name << " " << m.name;
     }
   }
   fs::remove_all(dir);
+}
+
+TEST(SnappyCase, ASlantedDieGetsTheSnappyRouteWithBlockMeshsPatchNames) {
+  // tapered-die's slanted walls: the background box, the die's STL with one
+  // solid per patch (named as blockMesh names them), the snappyHexMesh,
+  // extrudeMesh and createPatch dictionaries, and Allrun running them; a
+  // rectilinear study (ci-small) gets none of them.
+  const fs::path dir = fs::temp_directory_path() / "diefill-snappy-case-test";
+  fs::remove_all(dir);
+  const Study s = study("tapered-die");
+  ASSERT_FALSE(s.die.outline.is_rectilinear());
+  const CaseInfo info = write_case(s, "interfoam", dir / "tapered");
+  for (const char* f : {"system/blockMeshDict", "constant/triSurface/die.stl", "system/snappyHexMeshDict",
+                        "system/extrudeMeshDict", "system/createPatchDict"}) {
+    EXPECT_TRUE(fs::exists(info.dir / f)) << f;
+  }
+  EXPECT_TRUE(info.snapped);
+  EXPECT_TRUE(read_case_info(info.dir).snapped);
+  EXPECT_EQ(parse_study(read(info.dir / "diefill-study.toml"), "case.toml"), s);  // the slanted outline prints and loads back
+  const std::string stl = read(info.dir / "constant/triSurface/die.stl");
+  // Two triangles per edge: 6 walls, 1 vent, 1 open edge.
+  for (const auto& [name, edges] : std::map<std::string, int>{{"walls", 6}, {"vent", 1}, {"atmosphere", 1}}) {
+    const size_t begin = stl.find("solid " + name + "\n"), end = stl.find("endsolid " + name + "\n");
+    ASSERT_NE(begin, std::string::npos) << name;
+    const std::string solid = stl.substr(begin, end - begin);
+    size_t facets = 0;
+    for (size_t at = solid.find("facet normal"); at != std::string::npos; at = solid.find("facet normal", at + 1)) ++facets;
+    EXPECT_EQ(facets, 2u * edges) << name;
+  }
+  // The open top's normal points out of the die (+y).
+  EXPECT_NE(stl.find("solid atmosphere\n  facet normal 0 1 0"), std::string::npos) << stl.substr(stl.find("solid atmosphere"), 200);
+  const std::string snappy = read(info.dir / "system/snappyHexMeshDict");
+  for (const char* patch : {"walls { level (0 0); patchInfo { type wall; } }", "vent { level (0 0); patchInfo { type patch; } }",
+                            "atmosphere { level (0 0); patchInfo { type patch; } }", "addLayers       false;"}) {
+    EXPECT_NE(snappy.find(patch), std::string::npos) << patch;
+  }
+  EXPECT_NE(read(info.dir / "system/createPatchDict").find("name frontAndBack;"), std::string::npos);
+  EXPECT_NE(read(info.dir / "system/createPatchDict").find("type empty;"), std::string::npos);
+  const std::string allrun = read(info.dir / "Allrun");
+  EXPECT_NE(allrun.find("runApplication blockMesh\nrunApplication snappyHexMesh -overwrite\nrunApplication extrudeMesh\n"
+                        "runApplication createPatch -overwrite\nrunApplication checkMesh"),
+            std::string::npos)
+      << allrun;
+  const CaseInfo box = write_case(study("ci-small"), "interfoam", dir / "rectilinear");
+  EXPECT_FALSE(box.snapped);
+  for (const char* f : {"constant/triSurface", "system/snappyHexMeshDict", "system/extrudeMeshDict", "system/createPatchDict"}) {
+    EXPECT_FALSE(fs::exists(box.dir / f)) << f;
+  }
+  EXPECT_NE(read(box.dir / "Allrun").find("\nrunApplication blockMesh\nrunApplication checkMesh\n"), std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST(SnappyCase, BackgroundCoversTheDieByACellAndLocationInMeshIsInside) {
+  // The background box is the bounding box and one cell more on every side
+  // (tapered-die: 0.2154 x 0.18 m, 22 x 18 cells of the 0.01 m asked, so
+  // 24 x 20); locationInMesh lies inside the die, a cell or more from its edges.
+  const Study s = study("tapered-die");
+  const SnappyMesh m = plan_snappy_mesh(s.die.outline, s.cfd.cell_size, 0.0);
+  EXPECT_EQ(m.nx, 24);
+  EXPECT_EQ(m.ny, 20);
+  EXPECT_EQ(m.nz, 1);
+  EXPECT_NEAR(m.background.min.x(), 0.0023 - 0.2154 / 22, 1e-12);
+  EXPECT_NEAR(m.background.max.y(), 0.18 + 0.01, 1e-12);
+  const geometry::Vec2 p(m.location_in_mesh.x(), m.location_in_mesh.y());
+  EXPECT_TRUE(s.die.outline.contains(p));
+  for (const geometry::Edge& e : s.die.outline.edges()) {
+    const double t = std::clamp((p - e.a).dot(e.b - e.a) / (e.b - e.a).squaredNorm(), 0.0, 1.0);
+    EXPECT_GT((p - (e.a + t * (e.b - e.a))).norm(), s.cfd.cell_size) << "edge " << e.index;
+  }
+  EXPECT_DOUBLE_EQ(m.location_in_mesh.z(), 0.5 * s.cfd.cell_size);
+  // Every cell the start fill sees lies inside the die.
+  for (const BlockMesh::Block& b : m.cells_inside.blocks) {
+    const geometry::Vec2 c(0.5 * (m.cells_inside.x_breaks[b.i] + m.cells_inside.x_breaks[b.i + 1]),
+                           0.5 * (m.cells_inside.y_breaks[b.j] + m.cells_inside.y_breaks[b.j + 1]));
+    EXPECT_TRUE(s.die.outline.contains(c));
+  }
+}
+
+TEST(MeshCheck, FailedChecksAreQuotedFromTheLog) {
+  // checkMesh's own lines (v1912's output for a mesh graded 1:100000): the
+  // "***" lines and the summary, and a passing log has none.
+  const std::string failing =
+      "Checking geometry...\n"
+      "    Boundary openness (3.3e-17 -4.7e-18 1.1e-16) OK.\n"
+      " ***High aspect ratio cells found, Max aspect ratio: 11002.47993, number of cells 40\n"
+      "  <<Writing 40 cells with high aspect ratio to set highAspectRatioCells\n"
+      "    Mesh non-orthogonality Max: 0 average: 0\n"
+      "\nFailed 1 mesh checks.\n\nEnd\n";
+  EXPECT_FALSE(mesh_ok(failing));
+  EXPECT_EQ(failed_mesh_checks(failing),
+            (std::vector<std::string>{"***High aspect ratio cells found, Max aspect ratio: 11002.47993, number of cells 40",
+                                      "Failed 1 mesh checks."}));
+  const std::string passing = "    Max skewness = 0.51 OK.\n    Coupled point location match (average 0) OK.\n\nMesh OK.\n";
+  EXPECT_TRUE(mesh_ok(passing));
+  EXPECT_TRUE(failed_mesh_checks(passing).empty());
 }
 
 // A die 0.1 m wide and 1 m tall, 0.01 m cells: rows of 0.001 m^2.

@@ -8,6 +8,8 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <regex>
 #include <sstream>
 
 #include "cfd_cases/case_writer.hpp"
@@ -85,6 +87,67 @@ TEST(OpenFoamMesh, ThesisDiesMeshAndPassCheckMesh) {
   fs::remove_all(fs::temp_directory_path() / "diefill-mesh-test");
 }
 
+// Patch name -> type, from a mesh's constant/polyMesh/boundary.
+std::map<std::string, std::string> mesh_patches(const fs::path& dir) {
+  const std::string boundary = read(dir / "constant/polyMesh/boundary");
+  std::map<std::string, std::string> patches;
+  const std::regex patch(R"((\w+)\s*\{\s*type\s+(\w+);)");
+  for (std::sregex_iterator it(boundary.begin(), boundary.end(), patch), end; it != end; ++it) patches[(*it)[1]] = (*it)[2];
+  return patches;
+}
+
+TEST(OpenFoamMesh, ASlantedDieMeshesWithBlockMeshsPatchesAndPassesCheckMesh) {
+  // tapered-die through snappyHexMesh, extrudeMesh and createPatch: Mesh OK,
+  // one cell thick, exactly the patches and types a blockMesh die has (walls,
+  // atmosphere, vent, frontAndBack empty), and the cells castellation keeps:
+  // the background's whose centre is inside, but for any its surface pinches
+  // off (2 of 226 at the floor's corners).
+  REQUIRE_OPENFOAM();
+  const fs::path dir = fs::temp_directory_path() / "diefill-snappy-mesh-test";
+  const CaseInfo info = write_case(test::study("tapered-die"), "interfoam", dir);
+  run_tool(dir, {"blockMesh"}, "blockMesh");
+  run_tool(dir, {"snappyHexMesh", "-overwrite"}, "snappyHexMesh");
+  run_tool(dir, {"extrudeMesh"}, "extrudeMesh");
+  run_tool(dir, {"createPatch", "-overwrite"}, "createPatch");
+  run_tool(dir, {"checkMesh"}, "checkMesh");
+  const std::string check = read(dir / "log.checkMesh");
+  EXPECT_NE(check.find("Mesh OK."), std::string::npos) << check;
+  EXPECT_EQ(mesh_patches(dir), (std::map<std::string, std::string>{
+                                   {"walls", "wall"}, {"atmosphere", "patch"}, {"vent", "patch"}, {"frontAndBack", "empty"}}));
+  std::smatch cells;
+  ASSERT_TRUE(std::regex_search(check, cells, std::regex(R"(cells:\s+(\d+))")));
+  EXPECT_LE(std::stol(cells[1]), info.cells);
+  EXPECT_GE(std::stol(cells[1]), info.cells - 4);
+  EXPECT_TRUE(std::regex_search(check, std::regex(R"(Overall domain bounding box \(\S+ \S+ 0\) \(\S+ \S+ 0.01\))")))
+      << "not one cell (0 to 0.01 m) thick";
+  fs::remove_all(dir);
+}
+
+TEST(OpenFoamFailure, AMeshThatFailsCheckMeshIsReportedWithTheFailedChecks) {
+  // hydrostatic's blockMeshDict graded 1:100000 in y: checkMesh exits 0 but
+  // finds cells of aspect ratio ~1e4, and run_case's message quotes its "***"
+  // line and its summary, and stops before setFields.
+  REQUIRE_OPENFOAM();
+  const fs::path dir = fs::temp_directory_path() / "diefill-failed-check";
+  const CaseInfo info = write_case(load_study(kSource / "tests/cfd/hydrostatic.toml"), "interfoam", dir);
+  std::string mesh = read(dir / "system/blockMeshDict");
+  mesh = std::regex_replace(mesh, std::regex(R"(simpleGrading \(1 1 1\))"), "simpleGrading (1 100000 1)");
+  std::ofstream(dir / "system/blockMeshDict") << mesh;
+  RunOptions quiet;
+  quiet.quiet = true;
+  try {
+    run_case(info, quiet);
+    FAIL() << "a mesh that fails checkMesh ran";
+  } catch (const CfdRunError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("checkMesh failed"), std::string::npos) << m;
+    EXPECT_NE(m.find("***High aspect ratio cells found"), std::string::npos) << m;
+    EXPECT_NE(m.find("Failed 1 mesh checks."), std::string::npos) << m;
+  }
+  EXPECT_FALSE(fs::exists(dir / "log.setFields"));
+  fs::remove_all(dir);
+}
+
 TEST(OpenFoamPhysics, HeavyFluidAtRestHasHydrostaticPressure) {
   // A rectangular die half filled with the heavy fluid at rest: interFoam's p
   // (p_rgh + rho g h) at the bottom cells exceeds p at the top cells by the
@@ -122,6 +185,60 @@ TEST(OpenFoamPhysics, HeavyFluidAtRestHasHydrostaticPressure) {
   double filled = 0.0;
   for (double a : alpha) filled += a;
   EXPECT_NEAR(filled, 100.0, 0.01);  // 10 x 10 cells below H
+  fs::remove_all(dir);
+}
+
+TEST(OpenFoamPhysics, HeavyFluidAtRestInATaperedDieHasHydrostaticPressure) {
+  // hydrostatic.toml's box with slanted side walls (hydrostatic-tapered.toml,
+  // meshed by snappyHexMesh): in each heavy-fluid cell more than a cell from
+  // the slanted walls, p less the top row's p is the weight of the columns
+  // above it, rho_powder g (H - y) + rho_air g (y_top - H), within 2 % (the
+  // issue's tolerance for a slanted die). The interface lies on a background
+  // cell face (y = 0.10), so the blockMesh box's 1e-4 is what to expect here too.
+  REQUIRE_OPENFOAM();
+  const Study s = load_study(kSource / "tests/cfd/hydrostatic-tapered.toml");
+  ASSERT_FALSE(s.die.outline.is_rectilinear());
+  const fs::path dir = fs::temp_directory_path() / "diefill-hydrostatic-tapered";
+  const auto [info, run] = run_interfoam(s, dir);
+  EXPECT_NE(read(dir / "log.checkMesh").find("Mesh OK."), std::string::npos);
+  const auto centres = read_vector_field(dir / "0" / "C");
+  const std::vector<double> p = read_scalar_field(dir / run.last_time / "p", centres.size());
+  const double g = 9.81, H = 0.10, rho_powder = info.powder_density, rho_air = 1.0, cell = s.cfd.cell_size;
+  double y_top = -1e9;
+  for (const auto& c : centres) y_top = std::max(y_top, c[1]);
+  double p_top = 0.0;
+  int n_top = 0;
+  for (size_t i = 0; i < centres.size(); ++i) {
+    if (std::abs(centres[i][1] - y_top) < 1e-9) p_top += p[i], ++n_top;
+  }
+  p_top /= n_top;
+  // Distance from a point to the die's slanted edges.
+  auto from_slanted_walls = [&](const geometry::Vec2& q) {
+    double d = INFINITY;
+    for (const geometry::Edge& e : s.die.outline.edges()) {
+      if (e.a.x() == e.b.x() || e.a.y() == e.b.y()) continue;
+      const double t = std::clamp((q - e.a).dot(e.b - e.a) / (e.b - e.a).squaredNorm(), 0.0, 1.0);
+      d = std::min(d, (q - (e.a + t * (e.b - e.a))).norm());
+    }
+    return d;
+  };
+  double worst = 0.0;
+  geometry::Vec2 worst_at(0, 0);
+  int checked = 0;
+  for (size_t i = 0; i < centres.size(); ++i) {
+    const geometry::Vec2 c(centres[i][0], centres[i][1]);
+    if (c.y() > H || from_slanted_walls(c) < cell) continue;
+    const double expected = rho_powder * g * (H - c.y()) + rho_air * g * (y_top - H);
+    const double error = std::abs((p[i] - p_top) - expected) / expected;
+    if (error > worst) worst = error, worst_at = c;
+    ++checked;
+  }
+  RecordProperty("hydrostatic_tapered_max_relative_error", std::to_string(worst));
+  std::printf("hydrostatic, tapered die: %d heavy-fluid cells a cell or more from the slanted walls, max relative error "
+              "%.3g at (%.4g, %.4g) m\n",
+              checked, worst, worst_at.x(), worst_at.y());
+  EXPECT_GT(checked, 20);  // 10 rows of 4 or more such cells
+  EXPECT_LT(worst, 0.02);
   fs::remove_all(dir);
 }
 

@@ -84,3 +84,44 @@ TEST(CellMapping, A3dMeshMapsToVolumeWeightedDepthAverages) {
 
 }  // namespace
 }  // namespace diefill::compare
+
+namespace diefill::compare {
+namespace {
+
+TEST(CellMapping, ClippedAreaOfAPolygonIsExact) {
+  // A right triangle with legs 0.02 over a 0.01 m grid cell at its corner:
+  // the cell holds 0.01 x 0.01 less nothing (the hypotenuse x + y = 0.02
+  // passes through the cell's far corner), the next cell right of it half
+  // of its 1e-4 m^2; clockwise or not, the same.
+  const std::vector<geometry::Vec2> triangle{{0, 0}, {0.02, 0}, {0, 0.02}};
+  const geometry::Box corner{{0, 0}, {0.01, 0.01}}, right{{0.01, 0}, {0.02, 0.01}};
+  EXPECT_NEAR(clipped_area(triangle, corner), 1e-4, 1e-18);
+  EXPECT_NEAR(clipped_area(triangle, right), 0.5e-4, 1e-18);
+  EXPECT_NEAR(clipped_area({{0, 0}, {0, 0.02}, {0.02, 0}}, right), 0.5e-4, 1e-18);
+  EXPECT_EQ(clipped_area(triangle, {{0.03, 0}, {0.04, 0.01}}), 0.0);
+}
+
+TEST(CellMapping, CellsCutBySlantedFacesMapByTheirCrossSection) {
+  // Two triangles that tile the square [0, 0.02]^2 along its diagonal (a cell
+  // cut by a slanted wall and its neighbour), values 1 and 3, on a grid of
+  // 0.01 m: the cells on the diagonal get the average 2, the others the
+  // value of the triangle holding them; the square's integral is kept.
+  UniformGrid g;
+  g.spacing = 0.01;
+  g.nx = 2;
+  g.ny = 2;
+  const Box square{{0, 0}, {0.02, 0.02}};
+  const std::vector<std::vector<geometry::Vec2>> sections{{{0, 0}, {0.02, 0}, {0.02, 0.02}}, {{0, 0}, {0.02, 0.02}, {0, 0.02}}};
+  const CellMapping mapping({square, square}, g, {}, sections);
+  const auto mapped = mapping.apply({1.0, 3.0});
+  EXPECT_NEAR(mapped[static_cast<size_t>(g.index(0, 0))], 2.0, 1e-12);
+  EXPECT_NEAR(mapped[static_cast<size_t>(g.index(1, 1))], 2.0, 1e-12);
+  EXPECT_NEAR(mapped[static_cast<size_t>(g.index(1, 0))], 1.0, 1e-12);
+  EXPECT_NEAR(mapped[static_cast<size_t>(g.index(0, 1))], 3.0, 1e-12);
+  double integral = 0.0;
+  for (size_t k = 0; k < mapped.size(); ++k) integral += mapped[k] * mapping.covered_area()[k];
+  EXPECT_NEAR(integral, (1.0 + 3.0) * 2e-4, 1e-16);
+}
+
+}  // namespace
+}  // namespace diefill::compare

@@ -1,0 +1,213 @@
+#include "cfd_cases/snappy_mesh.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+namespace diefill::cfd {
+
+namespace {
+
+int cells_on(double length, double cell_size) { return std::max(1, static_cast<int>(std::lround(length / cell_size))); }
+
+double distance_to_segment(const geometry::Vec2& p, const geometry::Vec2& a, const geometry::Vec2& b) {
+  const geometry::Vec2 ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+  return (p - (a + t * ab)).norm();
+}
+
+// The OpenFOAM type of an edge kind's patch, as block_mesh_dict gives it.
+const char* patch_type(geometry::EdgeKind kind) { return kind == geometry::EdgeKind::wall ? "wall" : "patch"; }
+
+}  // namespace
+
+SnappyMesh plan_snappy_mesh(const geometry::Outline& outline, double cell_size, double depth) {
+  if (!(cell_size > 0.0)) throw std::invalid_argument("plan_snappy_mesh: the cell size must be > 0.");
+  SnappyMesh mesh;
+  const geometry::Box bounds = outline.bounding_box();
+  // One cell beyond the bounding box on every side: the surface never lies on
+  // the background's boundary, and the outline's extreme axis-parallel edges
+  // (a floor, a top) lie on background cell faces, where snapping is exact.
+  const int nx = cells_on(bounds.width(), cell_size), ny = cells_on(bounds.height(), cell_size);
+  const double dx = bounds.width() / nx, dy = bounds.height() / ny;
+  mesh.nx = nx + 2;
+  mesh.ny = ny + 2;
+  mesh.background.min = bounds.min - geometry::Vec2(dx, dy);
+  mesh.background.max = bounds.max + geometry::Vec2(dx, dy);
+  mesh.two_d = depth <= 0.0;
+  mesh.z_max = mesh.two_d ? cell_size : depth;
+  mesh.nz = mesh.two_d ? 1 : cells_on(depth, cell_size);
+  for (geometry::EdgeKind kind : {geometry::EdgeKind::wall, geometry::EdgeKind::atmosphere, geometry::EdgeKind::vent}) {
+    const auto& edges = outline.edges();
+    if (std::any_of(edges.begin(), edges.end(), [&](const geometry::Edge& e) { return e.kind == kind; })) {
+      mesh.surface_kinds.push_back(kind);
+    }
+  }
+
+  BlockMesh& inside = mesh.cells_inside;
+  for (int i = 0; i <= mesh.nx; ++i) inside.x_breaks.push_back(mesh.background.min.x() + i * dx);
+  for (int j = 0; j <= mesh.ny; ++j) inside.y_breaks.push_back(mesh.background.min.y() + j * dy);
+  inside.x_cells.assign(static_cast<size_t>(mesh.nx), 1);
+  inside.y_cells.assign(static_cast<size_t>(mesh.ny), 1);
+  inside.z_min = mesh.z_min;
+  inside.z_max = mesh.z_max;
+  inside.z_cells = mesh.nz;
+  inside.two_d = mesh.two_d;
+  double deepest = -1.0;
+  for (int j = 0; j < mesh.ny; ++j) {
+    for (int i = 0; i < mesh.nx; ++i) {
+      const geometry::Vec2 centre(mesh.background.min.x() + (i + 0.5) * dx, mesh.background.min.y() + (j + 0.5) * dy);
+      if (!outline.contains(centre)) continue;
+      BlockMesh::Block b;
+      b.i = i;
+      b.j = j;
+      b.corners.fill(0);  // no blockMesh vertices: these blocks only count cells
+      inside.blocks.push_back(b);
+      // locationInMesh: the cell centre farthest from every edge, so that no
+      // snapping moves the cell holding it out of the die.
+      double nearest = INFINITY;
+      for (const geometry::Edge& e : outline.edges())
+        nearest = std::min(nearest, distance_to_segment(centre, e.a, e.b));
+      if (nearest > deepest) {
+        deepest = nearest;
+        mesh.location_in_mesh = {centre.x(), centre.y(),
+                                 mesh.z_min + (mesh.nz / 2 + 0.5) * (mesh.z_max - mesh.z_min) / mesh.nz};
+      }
+    }
+  }
+  if (inside.blocks.empty()) {
+    throw std::runtime_error(
+        fmt::format("the die outline holds no cell centre of a {:g} m mesh; make cfd.cell_size "
+                    "smaller than the die's narrowest part.",
+                    cell_size));
+  }
+  return mesh;
+}
+
+std::string background_block_mesh_dict(const SnappyMesh& mesh) {
+  const geometry::Vec2 lo = mesh.background.min, hi = mesh.background.max;
+  // 2D: front and back are plain patches until extrudeMesh and createPatch
+  // make them frontAndBack (empty); 3D: they are the die's front and back walls.
+  const std::string front_back =
+      mesh.two_d ? "    front\n    {\n        type patch;\n        faces ((4 5 6 7));\n    }\n"
+                   "    back\n    {\n        type patch;\n        faces ((0 3 2 1));\n    }\n"
+                 : "    walls\n    {\n        type wall;\n        faces ((4 5 6 7) (0 3 2 1));\n    }\n";
+  return fmt::format(
+      "// Written by diefill: the background box of snappyHexMesh, the die's bounding box\n"
+      "// and one cell around it, cells of cfd.cell_size.\n\n"
+      "scale 1;\n\nvertices\n(\n"
+      "    ({0} {1} {4})\n    ({2} {1} {4})\n    ({2} {3} {4})\n    ({0} {3} {4})\n"
+      "    ({0} {1} {5})\n    ({2} {1} {5})\n    ({2} {3} {5})\n    ({0} {3} {5})\n"
+      ");\n\nblocks\n(\n    hex (0 1 2 3 4 5 6 7) ({6} {7} {8}) simpleGrading (1 1 1)\n);\n\nedges\n(\n);\n\n"
+      "boundary\n(\n"
+      "    // Outside the die: snappyHexMesh removes these cells, createPatch the empty patch.\n"
+      "    background\n    {{\n        type patch;\n        faces ((0 4 7 3) (1 2 6 5) (0 1 5 4) (3 7 6 2));\n    }}\n"
+      "{9});\n\nmergePatchPairs\n(\n);\n",
+      lo.x(), lo.y(), hi.x(), hi.y(), mesh.z_min, mesh.z_max, mesh.nx, mesh.ny, mesh.nz, front_back);
+}
+
+std::string die_surface_stl(const geometry::Outline& outline, const SnappyMesh& mesh) {
+  // One cell beyond the mesh's thickness on both sides: the surface cuts the
+  // slab in x-y only, and the front and back come from the background box.
+  const double dz = (mesh.z_max - mesh.z_min) / mesh.nz;
+  const double z0 = mesh.z_min - dz, z1 = mesh.z_max + dz;
+  std::string out;
+  for (geometry::EdgeKind kind : mesh.surface_kinds) {
+    const char* name = patch_name(kind);
+    out += fmt::format("solid {}\n", name);
+    for (const geometry::Edge& e : outline.edges()) {
+      if (e.kind != kind) continue;
+      const geometry::Vec2 n = -e.inward_normal;
+      const Eigen::Vector3d a0(e.a.x(), e.a.y(), z0), b0(e.b.x(), e.b.y(), z0), b1(e.b.x(), e.b.y(), z1),
+          a1(e.a.x(), e.a.y(), z1);
+      // Two triangles per edge, counter-clockwise seen from outside the die:
+      // (a0, b0, b1) has the normal (t.y, -t.x, 0) for t = b - a, outward or not.
+      const geometry::Vec2 t = e.b - e.a;
+      const bool outward = t.y() * n.x() - t.x() * n.y() > 0.0;
+      for (const auto& tri : {std::array<Eigen::Vector3d, 3>{a0, b0, b1}, std::array<Eigen::Vector3d, 3>{a0, b1, a1}}) {
+        const Eigen::Vector3d& p = tri[0];
+        const Eigen::Vector3d& q = outward ? tri[1] : tri[2];
+        const Eigen::Vector3d& r = outward ? tri[2] : tri[1];
+        out += fmt::format(
+            "  facet normal {} {} 0\n    outer loop\n      vertex {} {} {}\n      vertex {} {} {}\n"
+            "      vertex {} {} {}\n    endloop\n  endfacet\n",
+            n.x(), n.y(), p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), r.x(), r.y(), r.z());
+      }
+    }
+    out += fmt::format("endsolid {}\n", name);
+  }
+  return out;
+}
+
+std::string snappy_hex_mesh_dict(const SnappyMesh& mesh) {
+  std::string names, levels;
+  for (geometry::EdgeKind kind : mesh.surface_kinds) {
+    const char* name = patch_name(kind);
+    names += fmt::format("            {0} {{ name {0}; }}\n", name);
+    levels += fmt::format("                {} {{ level (0 0); patchInfo {{ type {}; }} }}\n", name, patch_type(kind));
+  }
+  const Eigen::Vector3d& p = mesh.location_in_mesh;
+  return fmt::format(
+      "// Written by diefill: castellate the background box on the die's surface, no\n"
+      "// refinement (cells stay cfd.cell_size), no layers.\n\n"
+      "castellatedMesh true;\n"
+      "// Not snapped: interFoam at rest diverges within 20 steps on every snapped mesh of a\n"
+      "// die tried (air alone, heavy fluid, even a rectangle whose cells snapping moved by\n"
+      "// 7%), and runs at round-off on the castellated one (docs/cfd-models.md, \"The mesh\").\n"
+      "// The cells kept are the background's whose centre lies inside the die.\n"
+      "snap            false;\naddLayers       false;\n\n"
+      "geometry\n{{\n    die.stl\n    {{\n        type triSurfaceMesh;\n        name die;\n"
+      "        // Each solid its own patch, named as blockMesh names the outline's edges.\n"
+      "        regions\n        {{\n{0}        }}\n    }}\n}}\n\n"
+      "castellatedMeshControls\n{{\n    maxLocalCells 10000000;\n    maxGlobalCells 20000000;\n"
+      "    minRefinementCells 0;\n    maxLoadUnbalance 0.1;\n    nCellsBetweenLevels 1;\n    features ();\n"
+      "    refinementSurfaces\n    {{\n        die\n        {{\n            level (0 0);\n"
+      "            regions\n            {{\n{1}            }}\n        }}\n    }}\n"
+      "    resolveFeatureAngle 30;\n    refinementRegions {{}}\n"
+      "    // The background cell centre farthest from the outline's edges.\n"
+      "    locationInMesh ({2} {3} {4});\n    allowFreeStandingZoneFaces true;\n}}\n\n"
+      "// The tutorials' settings, for `snap true`; implicit feature snapping keeps the corners.\n"
+      "snapControls\n{{\n    nSmoothPatch 3;\n    tolerance 2.0;\n    nSolveIter 30;\n    nRelaxIter 5;\n"
+      "    nFeatureSnapIter 10;\n    implicitFeatureSnap true;\n    explicitFeatureSnap false;\n"
+      "    multiRegionFeatureSnap false;\n}}\n\n"
+      "addLayersControls\n{{\n    relativeSizes true;\n    layers {{}}\n    expansionRatio 1.0;\n"
+      "    finalLayerThickness 0.3;\n    minThickness 0.1;\n    nGrow 0;\n    featureAngle 60;\n    nRelaxIter 3;\n"
+      "    nSmoothSurfaceNormals 1;\n    nSmoothNormals 3;\n    nSmoothThickness 10;\n    maxFaceThicknessRatio 0.5;\n"
+      "    maxThicknessToMedialRatio 0.3;\n    minMedialAxisAngle 90;\n    nBufferCellsNoExtrude 0;\n    nLayerIter "
+      "50;\n}}\n\n"
+      "// etc/caseDicts/mesh/generation/meshQualityDict's values, written out: Debian's\n"
+      "// v1912 lacks foamEtcFile, so #includeEtc fails.\n"
+      "meshQualityControls\n{{\n    maxNonOrtho 65;\n    maxBoundarySkewness 20;\n    maxInternalSkewness 4;\n"
+      "    maxConcave 80;\n    minVol 1e-13;\n    minTetQuality 1e-15;\n    minArea -1;\n    minTwist 0.02;\n"
+      "    minDeterminant 0.001;\n    minFaceWeight 0.05;\n    minVolRatio 0.01;\n    minTriangleTwist -1;\n"
+      "    nSmoothScale 4;\n    errorReduction 0.75;\n    relaxed\n    {{\n        maxNonOrtho 75;\n    }}\n}}\n\n"
+      "mergeTolerance 1e-6;\n",
+      names, levels, p.x(), p.y(), p.z());
+}
+
+std::string extrude_mesh_dict(const SnappyMesh& mesh) {
+  return fmt::format(
+      "// Written by diefill: the snapped slab's back patch extruded to one cell, so every\n"
+      "// cell is a prism with planar front and back faces (a 2D mesh).\n\n"
+      "constructFrom   patch;\nsourceCase      \"$FOAM_CASE\";\nsourcePatches   (back);\nexposedPatchName front;\n"
+      "// back's normal points to -z; flipped, the cells grow towards +z, from z = {} to {}.\n"
+      "flipNormals     true;\nextrudeModel    linearNormal;\nnLayers         1;\nexpansionRatio  1.0;\n"
+      "linearNormalCoeffs\n{{\n    thickness   {};\n}}\nmergeFaces      false;\nmergeTol        0;\n",
+      mesh.z_min, mesh.z_max, mesh.z_max - mesh.z_min);
+}
+
+std::string create_patch_dict(const SnappyMesh& mesh) {
+  // Also drops the patches left without faces (the background's).
+  const std::string patches = mesh.two_d ? "    {\n        name frontAndBack;\n        patchInfo\n        {\n"
+                                           "            type empty;\n        }\n        constructFrom patches;\n"
+                                           "        patches (front back);\n    }\n"
+                                         : "";
+  return "// Written by diefill: the patches blockMesh's route gives, and no empty ones.\n\n"
+         "pointSync false;\n\npatches\n(\n" +
+         patches + ");\n";
+}
+
+}  // namespace diefill::cfd
