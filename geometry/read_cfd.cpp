@@ -112,6 +112,11 @@ FillMetrics read_metrics(StudySection s, const Die& die) {
     s.fail("slow_fill_packing", "needs fill_region, the region (the die cavity) whose fill it measures.");
   }
   m.map_spacing = s.number("map_spacing", m.map_spacing, non_negative, "a cell size >= 0 in metres (0: 4 radius_max)");
+  m.bulk_region = s.text("bulk_region", m.bulk_region);
+  if (!m.bulk_region.empty() &&
+      std::none_of(die.regions.begin(), die.regions.end(), [&](const Region& r) { return r.name == m.bulk_region; })) {
+    s.fail("bulk_region", "names no region of the die; it has: " + (names.empty() ? "none" : names) + ".");
+  }
   s.finish();
   return m;
 }

@@ -223,6 +223,7 @@ struct FillMetrics {
   std::string region;              // the region whose fill is measured; empty: none
   double slow_fill_packing = 0.0;  // its solid fraction after a slow fill; 0: no fill ratio
   double map_spacing = 0.0;        // density map cells, m; 0: 4 radius_max
+  std::string bulk_region;         // the region whose solid fraction at the gate's opening is a discharge's bulk density; empty: none
   bool operator==(const FillMetrics&) const = default;
 };
 

@@ -186,6 +186,9 @@ std::string to_toml(const Study& s) {
   root.insert("metrics", toml::table{{"fill_region", s.metrics.region},
                                      {"slow_fill_packing", s.metrics.slow_fill_packing},
                                      {"map_spacing", s.metrics.map_spacing}});
+  // Printed only when set, so the resolved text of a study without it (and the
+  // sweeps and checkpoints that compare it) stays as before the key existed.
+  if (!s.metrics.bulk_region.empty()) root["metrics"].as_table()->insert("bulk_region", s.metrics.bulk_region);
 
   std::ostringstream out;
   out << "# Resolved study " << s.name << " (every key, defaults filled in), from " << s.source.string() << "\n";

@@ -69,6 +69,8 @@ void dem_metrics(MetricRow& row, const fs::path& dem) {
       if (v.is_number()) add(row, "dem." + k, number_text(v));
     }
     if (summary.contains("end_reason")) add(row, "dem.end_reason", summary.value("end_reason", ""));
+    // A discharge's outlet width, steady rate and bulk density (docs/discharge.md).
+    if (summary.contains("discharge")) flatten(row, "dem.discharge", summary["discharge"]);
   }
   for (const auto& r : read_csv(dem / "regions.csv")) {
     const auto name = r.find("region");

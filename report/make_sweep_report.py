@@ -26,8 +26,28 @@ def number(text):
         return html.escape(text)
 
 
+def beverloo_section(fits):
+    rows = []
+    for f in fits:
+        series = ", ".join(f"{k} = {v}" for k, v in (f.get("series") or {}).items()) or "all points"
+        if "C" in f and "reason" not in f:
+            ci = lambda q: (f" [{fmt(f[q + '_ci95'][0], 3)}, {fmt(f[q + '_ci95'][1], 3)}]"  # noqa: E731
+                            if q + "_ci95" in f else "")
+            rows.append((html.escape(series), fmt(f["C"], 4) + ci("C"), fmt(f["k"], 4) + ci("k"), fmt(f.get("rms")),
+                         fmt(f.get("points")), ""))
+        else:
+            rows.append((html.escape(series), "n/a", "n/a", "", fmt(f.get("points")), html.escape(f.get("reason", ""))))
+    return ["<h2>Beverloo's law</h2>",
+            "<p>W = C rho_b sqrt(g) (D - k d)^(3/2) fitted to the steady discharge rates against the outlet width "
+            "(weighted least squares, 95 % intervals from the fit's covariance; scripts/beverloo_fit.py, "
+            "docs/discharge.md).</p>",
+            table(rows, ["series", "C [95 %]", "k [95 %]", "rms (kg/s/m)", "points", "no fit because"])]
+
+
 def fit_section(plot):
     fits = (plot or {}).get("fit")
+    if fits and all(f.get("law") == "beverloo" for f in fits):
+        return beverloo_section(fits)
     if fits is None:
         return ["<p>No fill-ratio law fit: it is made when the first swept key is a speed and the metric a fill "
                 "ratio.</p>"]

@@ -2,8 +2,10 @@
 """A sweep's metric against its first swept key, one line per combination of
 the other keys, with the fill-ratio law delta = (v_c / v)^n fitted above the
 critical speed v_c (delta = 1 below it) when the key is a speed and the metric
-a fill ratio.   plot_sweep.py out/sweeps/STUDY/sweep.csv -o DIR [--metric M]
-[--x KEY] [--fit auto|yes|no] [--fit-json FILE]
+a fill ratio, and Beverloo's law W = C rho_b sqrt(g) (D - k d)^(3/2) against
+the outlet width when the metric is a discharge rate (beverloo_fit.py).
+plot_sweep.py out/sweeps/STUDY/sweep.csv -o DIR [--metric M] [--x KEY]
+[--fit auto|yes|no] [--fit-json FILE]
 
 sweep.csv is what `diefill sweep` writes: a column `point`, one column per
 swept key, `status`, then the metrics. The fit is least squares on delta
@@ -16,9 +18,11 @@ import math
 import sys
 from pathlib import Path
 
+from beverloo_fit import beverloo, fit_beverloo
 from plotlib import np, plt, save
 
-DEFAULT_METRICS = ("fill_ratio", "dem.solid_fraction_mean")
+RATE, WIDTH = "dem.discharge.rate", "dem.discharge.width"
+DEFAULT_METRICS = ("fill_ratio", RATE, "dem.solid_fraction_mean")
 
 
 def number(text):
@@ -137,10 +141,11 @@ def main():
         metric = next((m for m in DEFAULT_METRICS if m in metrics), metrics[0] if metrics else None)
         if metric is None:
             sys.exit(f"{args.csv}: the finished points have no numeric metric to plot.")
-    fit_wanted = args.fit == "yes" or (args.fit == "auto" and is_speed(x_key) and "fill_ratio" in metric)
-
     # One line per combination of the other swept keys.
     others = [k for k in swept if k != x_key]
+    if metric == RATE and WIDTH in columns and args.fit != "no":
+        return discharge_plot(args, done, rows, x_key, others)
+    fit_wanted = args.fit == "yes" or (args.fit == "auto" and is_speed(x_key) and "fill_ratio" in metric)
     series = {}
     for r in done:
         y = number(r.get(metric))
@@ -194,6 +199,60 @@ def main():
     save(fig, out)
     if args.fit_json:
         record = {"x": x_key, "metric": metric, "figure": str(out) + ".png", "fit": fits if fit_wanted else None}
+        Path(args.fit_json).write_text(json.dumps(record, indent=2) + "\n")
+
+
+def discharge_plot(args, done, rows, x_key, others):
+    """The discharge rate against the outlet width (summary.json's discharge block,
+    whatever key set the width), with error bars, and Beverloo's law fitted to each line."""
+    def column(r, name):
+        return number(r.get(f"dem.discharge.{name}"))
+    series = {}
+    for r in done:
+        point = {name: column(r, name) for name in ("width", "rate", "rate_standard_error", "bulk_density", "gravity",
+                                                   "mean_diameter")}
+        if point["width"] is not None and point["rate"] is not None:
+            series.setdefault(tuple(r[k] for k in others), []).append(point)
+    fig, ax = plt.subplots(figsize=(8, 5))
+    fits = []
+    for n, (label_values, points) in enumerate(sorted(series.items())):
+        colour = f"C{n % 10}"
+        label = ", ".join(f"{key}={value}" for key, value in zip(others, label_values))
+        points.sort(key=lambda p: p["width"])
+        get = lambda name: np.array([np.nan if p[name] is None else p[name] for p in points])  # noqa: E731
+        D, W, sigma = get("width"), get("rate"), get("rate_standard_error")
+        ax.errorbar(D * 1e3, W, yerr=np.nan_to_num(sigma), fmt="o", color=colour, capsize=3,
+                    label=f"{label + ': ' if label else ''}DEM, steady rate +- standard error")
+        fit = fit_beverloo(D, W, get("bulk_density"), get("gravity"), get("mean_diameter"), sigma=sigma)
+        fit["law"] = "beverloo"
+        fit["series"] = dict(zip(others, label_values))
+        fits.append(fit)
+        name = f"fit{' (' + label + ')' if label else ''}"
+        if "C" in fit and "reason" not in fit:
+            grid = np.linspace(max(fit["k"] * fit["d"], 0.0), D.max() * 1.1, 300)
+            interval = lambda q: (f" [{fit[q + '_ci95'][0]:.3g}, {fit[q + '_ci95'][1]:.3g}]"  # noqa: E731
+                                  if q + "_ci95" in fit else "")
+            ax.plot(grid * 1e3, beverloo(grid, fit["C"], fit["k"], fit["rho_b"], fit["g"], fit["d"]), "-",
+                    color=colour, label=f"{label + ': ' if label else ''}Beverloo C = {fit['C']:.3g}{interval('C')}, "
+                                        f"k = {fit['k']:.3g}{interval('k')} (95 %)")
+            print(f"{name}: C = {fit['C']:.6g}{interval('C')}, k = {fit['k']:.6g}{interval('k')} (95 %), "
+                  f"rms {fit['rms']:.3g} over {fit['points']} points")
+        else:
+            print(f"{name}: none, {fit['reason']}")
+    ax.set_xlabel("outlet width D (mm)")
+    ax.set_ylabel("discharge rate W (kg/s per m of depth)")
+    ax.set_title(f"{args.title + ': ' if args.title else ''}discharge rate against outlet width "
+                 f"({len(done)} of {len(rows)} points)\nBeverloo $W = C \\rho_b \\sqrt{{g}}\\,(D - k d)^{{3/2}}$")
+    ax.set_xlim(left=0)
+    ax.set_ylim(bottom=0)
+    ax.grid(alpha=0.3)
+    if ax.get_legend_handles_labels()[0]:
+        ax.legend(fontsize=8, loc="upper left")
+    fig.tight_layout()
+    out = Path(args.output) / "sweep_dem_discharge_rate"
+    save(fig, out)
+    if args.fit_json:
+        record = {"x": WIDTH, "swept_key": x_key, "metric": RATE, "figure": str(out) + ".png", "fit": fits}
         Path(args.fit_json).write_text(json.dumps(record, indent=2) + "\n")
 
 

@@ -140,6 +140,7 @@ void write_checkpoint(const std::filesystem::path& dem_dir, const Checkpoint<dim
     f.set_attribute("/", "last_frame_cycle", int64_t{c.last_frame_cycle});
     f.set_attribute("/", "next_checkpoint_time", c.next_checkpoint_time);
     f.set_attribute("/", "wall_seconds", c.wall_seconds);
+    f.set_attribute("/", "bulk_solid_fraction", c.bulk_solid_fraction);
     f.write("frame_times", c.frame_times);
     f.write("particles/id", p.id);
     f.write("particles/position", flatten(p.position), {n, d});
@@ -228,6 +229,9 @@ Checkpoint<dim> read_checkpoint(const std::filesystem::path& dem_dir) {
   c.last_frame_cycle = static_cast<long>(f.integer_attribute("/", "last_frame_cycle"));
   c.next_checkpoint_time = f.double_attribute("/", "next_checkpoint_time");
   c.wall_seconds = f.double_attribute("/", "wall_seconds");
+  // Checkpoints from before the discharge's bulk density carry none: measured afresh when due.
+  c.bulk_solid_fraction =
+      f.has_attribute("/", "bulk_solid_fraction") ? f.double_attribute("/", "bulk_solid_fraction") : -1.0;
   c.frame_times = f.read_doubles("frame_times");
   auto& p = s.particles;
   p.id = f.read_integers("particles/id");

@@ -22,6 +22,9 @@ struct Checkpoint {
   std::string study_text;            // the study it belongs to, as given (file text and --set)
   std::string study_resolved;        // and resolved (to_toml): resume compares it key by key; "" before it was kept
   double wall_seconds = 0.0;         // run time so far, for the summary
+  // The solid fraction of [metrics] bulk_region when the gate opened (summary.json's
+  // discharge.bulk_density); -1: not measured yet.
+  double bulk_solid_fraction = -1.0;
   // What a hertz_mindlin contact's shear history holds: "displacement" (since
   // issue 21, LIGGGHTS's form); "" in a checkpoint from before, a force.
   std::string hertz_shear_history = "displacement";

@@ -3,7 +3,9 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -16,6 +18,7 @@
 #include "dem/io/resources.hpp"
 #include "dem/io/wall_output.hpp"
 #include "dem/io/wall_vtk.hpp"
+#include "dem/measure.hpp"
 #include "dem/simulation.hpp"
 #include "geometry/study_file.hpp"
 #include "io/atomic_write.hpp"
@@ -94,6 +97,52 @@ void refuse_another_trajectory(const std::filesystem::path& dir, const std::stri
       "off; cfd, compare, metrics, dem.replicates, the checkpoint intervals, the name and the description may change. Run "
       "without --resume to start afresh.", dir.string(), time, cycle,
       refused.size() == 1 ? "a key" : fmt::format("{} keys", refused.size()), fmt::join(refused, "; ")));
+}
+
+// When the gate opens: the latest time a wall set vanishes; 0 when none does.
+double opening_time(const Study& study) {
+  double t = 0.0;
+  for (const WallSet& w : study.dem.walls) {
+    if (std::isfinite(w.vanish)) t = std::max(t, w.vanish);
+  }
+  return t;
+}
+
+// summary.json's discharge block: the open edges as one outlet, its width, the
+// steady rate (dem/io/outflow.hpp) and the bulk density of the bed at the opening.
+template <int dim>
+nlohmann::json discharge_json(const Study& study, const Simulation<dim>& sim, double bulk_solid_fraction) {
+  nlohmann::json edges = nlohmann::json::array();
+  double width = 0.0;
+  for (const EdgeOutflow& e : outflow_by_edge(study.die.outline, sim.departures())) {
+    edges.push_back(e.edge);
+    width += e.length;
+  }
+  const SteadyDischarge s = steady_discharge(sim.departures());
+  nlohmann::json json{{"edges", edges},
+                      {"width", width},
+                      {"opening_time", opening_time(study)},
+                      {"gravity", sim.settings().gravity.norm()},
+                      {"particles_in_window", s.particles_in_window}};
+  if (s.particles_in_window > 0) {
+    json["window_start"] = s.window_start;
+    json["window_end"] = s.window_end;
+    json["mass_in_window"] = s.mass_in_window;
+    json["mean_diameter"] = s.mean_diameter;
+  }
+  if (s.has_rate) {
+    json["rate"] = s.rate;
+    json["rate_standard_error"] = s.rate_standard_error;
+  } else {
+    json["no_rate_because"] = fmt::format("{} departures in the steady window; the rate needs {}",
+                                          s.particles_in_window, SteadyWindowRule{}.min_departures);
+  }
+  if (bulk_solid_fraction >= 0.0) {
+    json["bulk_region"] = study.metrics.bulk_region;
+    json["bulk_solid_fraction"] = bulk_solid_fraction;
+    json["bulk_density"] = bulk_solid_fraction * study.powder.density;
+  }
+  return json;
 }
 
 bool end_limits_changed(const std::string& checkpoint_resolved, const Study& study) {
@@ -207,11 +256,23 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
     const double due = (static_cast<double>(k) - static_cast<double>(off_interval)) * frame_interval;
     if (book.frame_times[k] < due * (1.0 - 1e-12)) ++off_interval;
   }
+  // The bed's bulk density, once, at the first pass at or after the gate's opening.
+  const Region* bulk_region = study.region(study.metrics.bulk_region);
+  const double opens_at = opening_time(study);
+  auto measure_bulk = [&] {
+    if (!bulk_region || book.bulk_solid_fraction >= 0.0 || sim.time() < opens_at) return;
+    if constexpr (dim == 2) {
+      book.bulk_solid_fraction = measure_region(bulk_region->box, sim.particles()).solid_fraction;
+    } else {
+      book.bulk_solid_fraction = measure_region(bulk_region->box, sim.particles(), study.die.depth).solid_fraction;
+    }
+  };
   RunSummary summary;
   double particle_steps = 0.0;  // of this run: the count falls as particles leave
   // The order inside one pass (frame, end, checkpoint, step) is the same in a
   // fresh and a resumed run, so both take the same steps.
   while (true) {
+    measure_bulk();
     if (!history.empty() && sim.cycle() % study.dem.history.interval == 0) {
       history.sample(sim.time(), sim.cycle(), sim.particles(), sim.contacts());
     }
@@ -257,9 +318,9 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
   if (!summary.interrupted) {
     nlohmann::json outflow = nlohmann::json::array();
     for (const EdgeOutflow& e : outflow_by_edge(study.die.outline, sim.departures())) {
-      outflow.push_back({{"edge", e.edge}, {"count", e.count}, {"mass", e.mass}});
+      outflow.push_back({{"edge", e.edge}, {"length", e.length}, {"count", e.count}, {"mass", e.mass}});
     }
-    const nlohmann::json json{{"study", study.name},
+    nlohmann::json json{{"study", study.name},
                               {"dimension", dim},
                               {"particles", summary.particles},
                               {"particles_departed", summary.departed},
@@ -273,6 +334,7 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
                               {"particle_steps_per_second", summary.particle_steps_per_second},
                               {"resumed", options.resume},
                               {"balance", balance_json(sim.balance())}};
+    if (!outflow.empty()) json["discharge"] = discharge_json(study, sim, book.bulk_solid_fraction);
     io::write_file_atomically(dir / "summary.json", json.dump(2) + "\n");
   }
   return summary;

@@ -11,3 +11,10 @@ add_test(NAME cli.sweep_fit COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_fit_t
 set_tests_properties(cli.sweep_fit PROPERTIES LABELS "unit" TIMEOUT 120)
 add_test(NAME cli.sweep_report COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/sweep_report_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.sweep_report PROPERTIES LABELS "e2e" TIMEOUT 120)
+
+# Beverloo's law fitted to synthetic discharge rates (scripts/beverloo_fit.py through plot_sweep.py).
+add_test(NAME cli.beverloo_fit COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/beverloo_fit_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.beverloo_fit PROPERTIES LABELS "unit" TIMEOUT 120)
+# A CI-size sweep of studies/hopper-discharge.toml over the outlet width, end to end.
+add_test(NAME cli.discharge_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/discharge_sweep_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.discharge_sweep PROPERTIES LABELS "e2e" TIMEOUT 300)

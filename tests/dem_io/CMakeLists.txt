@@ -13,7 +13,7 @@ add_test(NAME dem.snapshot_png
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/snapshot_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
 set_tests_properties(dem.snapshot_png PROPERTIES LABELS "e2e" TIMEOUT 120)
 
-# The progress line's time left.
-add_executable(dem_io_unit_tests progress_test.cpp)
+# The progress line's time left; the steady discharge rate.
+add_executable(dem_io_unit_tests progress_test.cpp steady_discharge_test.cpp)
 target_link_libraries(dem_io_unit_tests PRIVATE diefill::dem_io GTest::gtest_main diefill_warnings)
 gtest_discover_tests(dem_io_unit_tests)

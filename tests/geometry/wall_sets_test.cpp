@@ -136,6 +136,17 @@ TEST(WallSets, BadInputIsRefused) {
                {"metrics.fill_region", "cavity"});
   expect_error(replace(kValid, R"(fill_region = "cavity")", ""), {"slow_fill_packing", "fill_region"});
   expect_error(replace(kValid, "slow_fill_packing = 0.8", "slow_fill_packing = 1.5"), {"slow_fill_packing", "[0, 1]"});
+  expect_error(replace(kValid, "slow_fill_packing = 0.8", "slow_fill_packing = 0.8\nbulk_region = \"bed\""),
+               {"metrics.bulk_region", "cavity"});
+}
+
+TEST(WallSets, BulkRegionIsReadAndPrintedBack) {
+  const Study s = parse_study(replace(kValid, "slow_fill_packing = 0.8", "slow_fill_packing = 0.8\nbulk_region = \"cavity\""),
+                              "unit.toml");
+  EXPECT_EQ(s.metrics.bulk_region, "cavity");
+  EXPECT_TRUE(parse_study(to_toml(s), "printed.toml") == s) << to_toml(s);
+  // Unset, it is not printed: the resolved text of a study without it stays as it was.
+  EXPECT_EQ(to_toml(parse_study(kValid, "unit.toml")).find("bulk_region"), std::string::npos);
 }
 
 }  // namespace
