@@ -201,18 +201,22 @@ class Simulation {
   // The particles whose centres left the outline through an open edge (every
   // particle when `full`, else the candidates near an edge), in index order;
   // throws through report_escape for one that left through a wall or vent, or
-  // whose state is not finite.
-  std::vector<std::size_t> check_leaks(bool full) const;
-  // The outline edge nearest to particle p (in the outline's frame).
+  // whose state is not finite. `step_dt`: the step just taken (0: none).
+  std::vector<std::size_t> check_leaks(bool full, double step_dt) const;
+  // The outline edge particle p's centre crossed over the step just taken (the
+  // first along its path x - step_dt v to x; ties go to an open edge), or,
+  // where that finds none, the edge nearest to it (in the outline's frame).
+  const geometry::Edge* crossed_edge(std::size_t p, double step_dt) const;
   const geometry::Edge* nearest_edge(std::size_t p) const;
   // Removes the leaving particles (in index order), keeping the others' order,
   // and records their departures.
-  void remove_particles(const std::vector<std::size_t>& leaving);
+  void remove_particles(const std::vector<std::size_t>& leaving, double step_dt);
   bool state_is_finite(std::size_t p) const {
     return particles_.position[p].allFinite() && particles_.velocity[p].allFinite() &&
            Dimension<dim>::finite(particles_.spin[p]);
   }
-  [[noreturn]] void report_escape(std::size_t p) const;
+  // Throws the message for particle p outside the die through `through` (nullptr: the nearest edge).
+  [[noreturn]] void report_escape(std::size_t p, const geometry::Edge* through = nullptr) const;
   // The Balance of this cycle, from the per-particle values the force pass
   // left in unbalanced_ and wall_force_on_ (summed serially, in particle
   // order, so that it is the same for any thread count).

@@ -62,6 +62,22 @@ void Simulation<dim>::restore(const SimulationState<dim>& state) {
   weight_held_since_ = state.weight_held_since;
   departures_ = state.departures;
   validate();
+  std::unordered_map<std::int64_t, int> departed;
+  for (const Departure& d : departures_) {
+    const bool open_edge = outline_ && d.edge >= 0 && d.edge < static_cast<int>(outline_->edges().size()) &&
+                           outline_->edges()[static_cast<std::size_t>(d.edge)].kind == geometry::EdgeKind::atmosphere;
+    if (!open_edge || !departed.emplace(d.id, d.edge).second) {
+      throw std::runtime_error(fmt::format("the checkpoint's departure of particle {} through edge {} does not fit "
+                                           "this die (no open edge {}, or the particle left twice): the checkpoint is "
+                                           "damaged or of another study.", d.id, d.edge, d.edge));
+    }
+  }
+  for (const std::int64_t id : particles_.id) {
+    if (departed.count(id)) {
+      throw std::runtime_error(fmt::format("the checkpoint's particle {} is both in the die and among those that "
+                                           "left: the checkpoint is damaged.", id));
+    }
+  }
   for (std::size_t p = 0; p < particles_.size(); ++p) {
     if (!state_is_finite(p)) {
       throw std::runtime_error(fmt::format("the checkpoint's particle {} has a non-finite position, velocity or spin: "

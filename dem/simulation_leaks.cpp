@@ -11,19 +11,29 @@
 namespace diefill::dem {
 
 template <int dim>
-std::vector<std::size_t> Simulation<dim>::check_leaks(bool full) const {
+std::vector<std::size_t> Simulation<dim>::check_leaks(bool full, double step_dt) const {
   std::vector<std::size_t> leaving;
   // Outside the outline: through an open edge it leaves the die; through a
   // wall or a vent it passed a solid edge, and the run cannot go on.
   const auto judge = [&](std::size_t p) {
-    const geometry::Edge* edge = nearest_edge(p);
-    if (edge == nullptr || edge->kind != geometry::EdgeKind::atmosphere) report_escape(p);
+    const geometry::Edge* edge = crossed_edge(p, step_dt);
+    if (edge == nullptr || edge->kind != geometry::EdgeKind::atmosphere) report_escape(p, edge);
     leaving.push_back(p);
   };
   const auto& x = particles_.position;
   if (full) {
     for (std::size_t p = 0; p < particles_.size(); ++p) {
       if (!state_is_finite(p)) report_escape(p);
+      if constexpr (dim == 3) {
+        // The front and back walls (a die with walls along z): a centre behind one passed through it.
+        for (const Wall<3>& w : walls_) {
+          if (w.kind != Wall<3>::Kind::plane || !w.active || (x[p] - w.point).dot(w.normal) >= 0.0) continue;
+          throw std::runtime_error(fmt::format(
+              "particle {} left the die through the {} wall at ({:.6g}, {:.6g}, {:.6g}) at cycle {} (it passed "
+              "through a solid wall: the time step is too large or the wall stiffness too low).",
+              particles_.id[p], w.normal.z() > 0.0 ? "front" : "back", x[p].x(), x[p].y(), x[p].z(), cycle_));
+        }
+      }
       if (outline_ && !outline_->contains(in_outline_frame(x[p]))) judge(p);
     }
     return leaving;
@@ -42,6 +52,30 @@ std::vector<std::size_t> Simulation<dim>::check_leaks(bool full) const {
 }
 
 template <int dim>
+const geometry::Edge* Simulation<dim>::crossed_edge(std::size_t p, double step_dt) const {
+  if (!outline_) return nullptr;
+  const Eigen::Vector2d to = in_outline_frame(particles_.position[p]);
+  const Eigen::Vector2d from = in_outline_frame(particles_.position[p] - step_dt * particles_.velocity[p]);
+  const Eigen::Vector2d path = to - from;
+  const auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); };
+  const geometry::Edge* first = nullptr;
+  double first_t = std::numeric_limits<double>::infinity();
+  if (step_dt > 0.0 && outline_->contains(from)) {
+    for (const auto& e : outline_->edges()) {
+      // from + t path = a + u (b - a), t and u in [0, 1].
+      const Eigen::Vector2d edge = e.b - e.a;
+      const double denominator = cross(path, edge);
+      if (denominator == 0.0) continue;  // parallel: it cannot cross this edge's line
+      const double t = cross(e.a - from, edge) / denominator, u = cross(e.a - from, path) / denominator;
+      if (t < 0.0 || t > 1.0 || u < 0.0 || u > 1.0) continue;
+      const bool open = e.kind == geometry::EdgeKind::atmosphere;
+      if (t < first_t || (t == first_t && open)) first_t = t, first = &e;
+    }
+  }
+  return first ? first : nearest_edge(p);
+}
+
+template <int dim>
 const geometry::Edge* Simulation<dim>::nearest_edge(std::size_t p) const {
   if (!outline_) return nullptr;
   const geometry::Edge* nearest = nullptr;
@@ -56,6 +90,9 @@ const geometry::Edge* Simulation<dim>::nearest_edge(std::size_t p) const {
 
 namespace {
 
+Eigen::Vector3d as_3d(const Eigen::Vector2d& v) { return {v.x(), v.y(), 0.0}; }
+Eigen::Vector3d as_3d(const Eigen::Vector3d& v) { return v; }
+
 // Keeps element p at new_index[p] (>= 0) and drops those at -1; the kept keep their order.
 template <typename T>
 void compact(std::vector<T>& values, const std::vector<std::int32_t>& new_index, std::size_t kept) {
@@ -68,14 +105,15 @@ void compact(std::vector<T>& values, const std::vector<std::int32_t>& new_index,
 }  // namespace
 
 template <int dim>
-void Simulation<dim>::remove_particles(const std::vector<std::size_t>& leaving) {
+void Simulation<dim>::remove_particles(const std::vector<std::size_t>& leaving, double step_dt) {
   if (leaving.empty()) return;
   const std::size_t n = particles_.size();
   std::vector<std::int32_t>& new_index = sorting_.new_index;
   new_index.assign(n, 0);
   for (std::size_t p : leaving) {
-    departures_.push_back({particles_.id[p], nearest_edge(p)->index, cycle_, time_, particles_.mass[p],
-                           particles_.radius[p]});
+    const Eigen::Vector3d x = as_3d(particles_.position[p]), v = as_3d(particles_.velocity[p]);
+    departures_.push_back({particles_.id[p], crossed_edge(p, step_dt)->index, cycle_, time_, particles_.mass[p],
+                           particles_.radius[p], x, v});
     new_index[p] = -1;
   }
   std::size_t kept = 0;
@@ -98,7 +136,7 @@ void Simulation<dim>::remove_particles(const std::vector<std::size_t>& leaving) 
 }
 
 template <int dim>
-void Simulation<dim>::report_escape(std::size_t p) const {
+void Simulation<dim>::report_escape(std::size_t p, const geometry::Edge* through_edge) const {
   const Vec& x = particles_.position[p];
   const std::int64_t id = particles_.id[p];
   const long cycle = cycle_;
@@ -110,25 +148,27 @@ void Simulation<dim>::report_escape(std::size_t p) const {
   }
   std::string through;
   if (outline_) {
-    if (const geometry::Edge* nearest = nearest_edge(p)) {
-      through = nearest->kind == geometry::EdgeKind::atmosphere
-                    ? fmt::format(" through the open edge {}", nearest->index)
+    if (const geometry::Edge* edge = through_edge ? through_edge : nearest_edge(p)) {
+      through = edge->kind == geometry::EdgeKind::atmosphere
+                    ? fmt::format(" through the open edge {}", edge->index)
                     : fmt::format(" through the {} edge {} (it passed through a solid edge: the time step is "
                                   "too large or the wall stiffness too low)",
-                                  geometry::to_string(nearest->kind), nearest->index);
+                                  geometry::to_string(edge->kind), edge->index);
     }
   }
   throw std::runtime_error(fmt::format("particle {} left the die at ({:.6g}, {:.6g}){} at cycle {}.", id, x[0], x[1],
                                        through, cycle));
 }
 
-template std::vector<std::size_t> Simulation<2>::check_leaks(bool full) const;
+template std::vector<std::size_t> Simulation<2>::check_leaks(bool full, double step_dt) const;
+template const geometry::Edge* Simulation<2>::crossed_edge(std::size_t p, double step_dt) const;
 template const geometry::Edge* Simulation<2>::nearest_edge(std::size_t p) const;
-template void Simulation<2>::remove_particles(const std::vector<std::size_t>& leaving);
-template void Simulation<2>::report_escape(std::size_t p) const;
-template std::vector<std::size_t> Simulation<3>::check_leaks(bool full) const;
+template void Simulation<2>::remove_particles(const std::vector<std::size_t>& leaving, double step_dt);
+template void Simulation<2>::report_escape(std::size_t p, const geometry::Edge* through_edge) const;
+template std::vector<std::size_t> Simulation<3>::check_leaks(bool full, double step_dt) const;
+template const geometry::Edge* Simulation<3>::crossed_edge(std::size_t p, double step_dt) const;
 template const geometry::Edge* Simulation<3>::nearest_edge(std::size_t p) const;
-template void Simulation<3>::remove_particles(const std::vector<std::size_t>& leaving);
-template void Simulation<3>::report_escape(std::size_t p) const;
+template void Simulation<3>::remove_particles(const std::vector<std::size_t>& leaving, double step_dt);
+template void Simulation<3>::report_escape(std::size_t p, const geometry::Edge* through_edge) const;
 
 }  // namespace diefill::dem

@@ -2,6 +2,7 @@
 // Plain records the solver hands out: contacts for output, the end reason,
 // and the checkpoint state from which a run resumes bit for bit.
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <vector>
 
@@ -42,6 +43,8 @@ struct Departure {
   long cycle = 0;   // the cycle at whose end its centre was found outside
   double time = 0.0;
   double mass = 0.0, radius = 0.0;
+  // Where its centre was and how fast it moved when found outside (z = 0 in 2D).
+  Eigen::Vector3d position = Eigen::Vector3d::Zero(), velocity = Eigen::Vector3d::Zero();
   bool operator==(const Departure&) const = default;
 };
 

@@ -82,7 +82,7 @@ void refuse_sides_shorter_than_a_particle(StudySection& s, const Outline& outlin
     const std::string edges = first == last ? fmt::format("edge {}", e.index)
                                             : fmt::format("edges {} to {} (one straight side)", first, last);
     s.fail("radius_max",
-           fmt::format("die.outline's {} from ({}, {}) to ({}, {}) is {:.4g} m long, shorter than the largest particle's "
+           fmt::format("the die outline's {} from ({}, {}) to ({}, {}) is {:.4g} m long, shorter than the largest particle's "
                        "diameter {:.4g} m (2 radius_max): a particle cannot follow it. Lengthen or remove that side, "
                        "or use smaller particles.",
                        edges, outline.edges()[first].a.x(), outline.edges()[first].a.y(), outline.edges()[last].b.x(),

@@ -188,6 +188,12 @@ void write_checkpoint(const std::filesystem::path& dem_dir, const Checkpoint<dim
       }
       f.write("departures/id_edge_cycle", integers, {s.departures.size(), 3});
       f.write("departures/time_mass_radius", values, {s.departures.size(), 3});
+      std::vector<double> motion;
+      for (const Departure& departure : s.departures) {
+        append_flat(motion, departure.position);
+        append_flat(motion, departure.velocity);
+      }
+      f.write("departures/position_velocity", motion, {s.departures.size(), 6});
     }
   });
   // Keep the last complete checkpoint until the new one is in place.
@@ -271,10 +277,13 @@ Checkpoint<dim> read_checkpoint(const std::filesystem::path& dem_dir) {
     if (integers.size() % 3 != 0 || values.size() != integers.size()) {
       throw std::runtime_error(path.string() + ": the departures tables do not match.");
     }
+    const std::vector<double> motion = f.read_doubles("departures/position_velocity");
+    if (motion.size() != 2 * integers.size()) throw std::runtime_error(path.string() + ": the departures tables do not match.");
     for (size_t k = 0; 3 * k < integers.size(); ++k) {
+      const double* m = &motion[6 * k];
       s.departures.push_back({integers[3 * k], static_cast<int>(integers[3 * k + 1]),
                               static_cast<long>(integers[3 * k + 2]), values[3 * k], values[3 * k + 1],
-                              values[3 * k + 2]});
+                              values[3 * k + 2], {m[0], m[1], m[2]}, {m[3], m[4], m[5]}});
     }
   }
   return c;

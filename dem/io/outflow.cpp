@@ -28,7 +28,8 @@ std::vector<EdgeOutflow> outflow_by_edge(const geometry::Outline& outline, const
 }
 
 void write_outflow_csv(const std::filesystem::path& dem_dir, const std::vector<Departure>& departures) {
-  std::string csv = "time,cycle,particle_id,edge,mass,radius,edge_count,edge_mass,total_count,total_mass\n";
+  std::string csv =
+      "time,cycle,particle_id,edge,mass,radius,edge_count,edge_mass,total_count,total_mass,x,y,z,vx,vy,vz\n";
   std::map<int, EdgeOutflow> edge_totals;
   EdgeOutflow total;
   for (const Departure& d : departures) {
@@ -37,8 +38,9 @@ void write_outflow_csv(const std::filesystem::path& dem_dir, const std::vector<D
     e.mass += d.mass;
     ++total.count;
     total.mass += d.mass;
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{}\n", d.time, d.cycle, d.id, d.edge, d.mass, d.radius, e.count,
-                       e.mass, total.count, total.mass);
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", d.time, d.cycle, d.id, d.edge, d.mass,
+                       d.radius, e.count, e.mass, total.count, total.mass, d.position.x(), d.position.y(),
+                       d.position.z(), d.velocity.x(), d.velocity.y(), d.velocity.z());
   }
   io::write_file_atomically(dem_dir / "outflow.csv", csv);
 }

@@ -23,7 +23,9 @@ struct EdgeOutflow {
 // One entry per atmosphere edge of the outline, in edge order, zeros included.
 std::vector<EdgeOutflow> outflow_by_edge(const geometry::Outline& outline, const std::vector<Departure>& departures);
 
-// Rewrites DEM_DIR/outflow.csv whole from the departures (a header only where none left).
+// Rewrites DEM_DIR/outflow.csv whole from the departures (a header only where none left):
+// each departure's time, cycle, id, edge, mass, radius, the running count and mass of its
+// edge and of all edges, and its centre and velocity when found outside (z = 0 in 2D).
 void write_outflow_csv(const std::filesystem::path& dem_dir, const std::vector<Departure>& departures);
 
 // The steady-rate window: the departures from the one at which the departed

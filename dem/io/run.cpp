@@ -293,7 +293,12 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
       break;
     }
     particle_steps += static_cast<double>(sim.particles().size());
-    sim.step();
+    try {
+      sim.step();
+    } catch (const std::runtime_error&) {
+      write_outflow_csv(dir, sim.departures());  // what left before the fault, also since the last checkpoint
+      throw;
+    }
     progress.update(sim, seconds_since(start));
   }
   progress.update(sim, seconds_since(start), true);

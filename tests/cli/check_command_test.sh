@@ -71,7 +71,7 @@ sed 's/\[0.34, 0.25\],  # 7/[0.29, 0.25],  # 7/' "$model1" >"$work/crossing.toml
 expect_error crossing "crossing.toml:.*edge 6 from .* and edge 8 from .* cross at .*the outline self-intersects" -- \
   check "$work/crossing.toml"
 # The baffle's underside (edge 7, 0.04 m) is shorter than a particle of radius 0.025 m.
-expect_error short-side "powder.radius_max = 0.025: die.outline's edge 7 from .* is 0.04 m long, shorter than the largest particle's diameter 0.05 m" -- \
+expect_error short-side "powder.radius_max = 0.025: the die outline's edge 7 from .* is 0.04 m long, shorter than the largest particle's diameter 0.05 m" -- \
   check "$model1" --set powder.radius_max=0.025
 # Drawing onto the study file itself is refused, and the study kept.
 cp "$model1" "$work/keep.toml"

@@ -42,6 +42,9 @@ rows = list(csv.DictReader(open(f"{out}/outflow.csv")))
 assert rows and all(r["edge"] == "10" for r in rows), "departures not all through edge 10"
 assert summary["particles"] + summary["particles_departed"] == generated, summary
 assert len(rows) == summary["particles_departed"] == int(rows[-1]["total_count"]), (len(rows), summary)
+# The resume below is at t = 0.2 s: particles must leave on both sides of it.
+times = [float(r["time"]) for r in rows]
+assert min(times) < 0.2 < max(times), (min(times), max(times))
 PY
 "$diefill" dem "$study" --quiet --out "$work/leak2" --set 'die.open_edges=[9, 10]' --set dem.end.time=0.2 >/dev/null 2>&1 &&
   "$diefill" dem "$study" --quiet --out "$work/leak2" --set 'die.open_edges=[9, 10]' --set dem.end.time=0.2 \

@@ -55,11 +55,85 @@ TEST(Outflow, AParticleThroughASolidEdgeStillStopsTheRun) {
   }
 }
 
-TEST(Outflow, AParticleStartingOutsideIsRefused) {
+// A disk leaving a box past its top-right corner (the top, edge 2, open; the
+// right side, edge 1, a wall with no DEM wall behind it, so nothing pushes):
+// its step takes it across both edges' lines, and its end lies as near to
+// one edge as to the other (the corner is nearest). The edge its path crosses
+// first is the one it left by.
+Simulation<2> disk_past_the_corner(Vec2 start, Vec2 velocity) {
   const auto outline = test::box_outline(0.1, 0.2);
   auto s = test::plain_settings(1e8, 0.3, 1e-5);
-  EXPECT_THROW(Simulation<2>(walls_from_outline(outline), test::one_disk({0.05, 0.25}, 0.005), s, outline),
-               std::runtime_error);
+  s.end.cycles = 10;
+  return Simulation<2>({}, test::one_disk(start, 0.005, velocity), s, outline);
+}
+
+TEST(Outflow, ALeavingParticleIsChargedToTheEdgeItsPathCrossedFirst) {
+  // From 2 um left of the side and 1 um below the top at 1 m/s up and right:
+  // over the step of 1e-5 s it crosses y = 0.2 at x = 0.1 - 1 um (on the top),
+  // then x = 0.1 above the side's end (not on it), and ends 8 um right and 9 um
+  // above the corner.
+  Simulation<2> out_through_top = disk_past_the_corner({0.1 - 2e-6, 0.2 - 1e-6}, {1.0, 1.0});
+  EXPECT_EQ(out_through_top.run(), EndReason::emptied);
+  ASSERT_EQ(out_through_top.departures().size(), 1u);
+  EXPECT_EQ(out_through_top.departures()[0].edge, 2);
+  EXPECT_EQ(out_through_top.departures()[0].cycle, 1);
+  EXPECT_NEAR(out_through_top.departures()[0].position.x(), 0.1 + 8e-6, 1e-15);
+  EXPECT_EQ(out_through_top.departures()[0].velocity.y(), 1.0);
+  // Mirrored: through the side first, then above it: a solid edge was passed.
+  Simulation<2> out_through_side = disk_past_the_corner({0.1 - 1e-6, 0.2 - 2e-6}, {1.0, 1.0});
+  try {
+    out_through_side.run();
+    FAIL() << "the disk passed the side wall";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("through the wall edge 1 (it passed through a solid edge"), std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(Outflow, AParticleStartingOutsideIsRefusedSayingSo) {
+  const auto outline = test::box_outline(0.1, 0.2);
+  auto s = test::plain_settings(1e8, 0.3, 1e-5);
+  for (const Vec2& outside : {Vec2(0.05, 0.25), Vec2(0.15, 0.1)}) {  // above the open top, beside a wall
+    try {
+      Simulation<2>(walls_from_outline(outline), test::one_disk(outside, 0.005), s, outline);
+      FAIL() << "a particle outside the die was accepted";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("particle 0 starts outside the die"), std::string::npos) << e.what();
+    }
+  }
+}
+
+// 3D: the box extruded 0.03 m along z with front and back walls.
+Simulation<3> sphere_in_a_3d_box(const Dimension<3>::Vec& x, const Dimension<3>::Vec& v, double wall_kn) {
+  const auto outline = test::box_outline(0.1, 0.2);
+  auto s = test::plain_settings<3>(1e8, 0.3, 1e-5);
+  s.linear_laws().wall.normal.kn = wall_kn;
+  s.linear_laws().wall.shear = {wall_kn, 0.3};
+  s.end.cycles = 2000;
+  Particles<3> p;
+  p.add(0, x, 0.005, 7800.0, v);
+  return Simulation<3>(walls_from_outline(outline, 0.03, true), p, s, outline);
+}
+
+TEST(Outflow, ASphereLeavesThroughTheOpenTopOfA3dDie) {
+  Simulation<3> sim = sphere_in_a_3d_box({0.05, 0.19, 0.015}, {0.0, 5.0, 0.0}, 1e8);
+  EXPECT_EQ(sim.run(), EndReason::emptied);
+  ASSERT_EQ(sim.departures().size(), 1u);
+  EXPECT_EQ(sim.departures()[0].edge, 2);
+  EXPECT_TRUE(sim.departures()[0].cycle == 200 || sim.departures()[0].cycle == 201) << sim.departures()[0].cycle;
+  EXPECT_EQ(sim.departures()[0].position.z(), 0.015);
+}
+
+TEST(Outflow, ASphereThroughTheFrontWallStopsTheRun) {
+  // A front wall far too soft to stop it (1e-6 N/m): the centre passes z = 0.
+  Simulation<3> sim = sphere_in_a_3d_box({0.05, 0.1, 0.01}, {0.0, 0.0, -5.0}, 1e-6);
+  try {
+    sim.run();
+    FAIL() << "the sphere passed the front wall";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("particle 0 left the die through the front wall"), std::string::npos)
+        << e.what();
+  }
 }
 
 // 60 disks of 4-5 mm falling in a bin 0.1 m wide whose floor has an open slot
@@ -76,7 +150,9 @@ Simulation<2> draining_bin(long sort_interval = Simulation<2>::default_sort_inte
   return sim;
 }
 
-TEST(Outflow, MassIsConservedToTheParticle) {
+// The count and the id set are the independent checks; each departure's mass is the
+// particle's own, so the mass sum checks the bookkeeping, not the physics.
+TEST(Outflow, InTheDiePlusLeftIsWhatWasGeneratedAtEveryCycle) {
   Simulation<2> sim = draining_bin();
   const Particles<2> generated = sim.particles();
   const double generated_mass = std::accumulate(generated.mass.begin(), generated.mass.end(), 0.0);

@@ -299,7 +299,7 @@ TEST(StudyFileErrors, FixedStepSeesASlantedFloor) {
 TEST(StudyFileErrors, SideShorterThanAParticle) {
   // The corner (0, 0.3) cut off by a chamfer 5 mm each way: 7.07 mm long, below a diameter of 10 mm.
   expect_error(replace(kValid, "[0.2, 0.3], [0, 0.3], [0, 0]]", "[0.2, 0.3], [0.005, 0.3], [0, 0.295], [0, 0]]"),
-               {"powder.radius_max = 0.005", "die.outline's edge 3 from (0.005, 0.3) to (0, 0.295) is 0.007071 m long",
+               {"powder.radius_max = 0.005", "the die outline's edge 3 from (0.005, 0.3) to (0, 0.295) is 0.007071 m long",
                 "shorter than the largest particle's diameter 0.01 m"});
   // A 4 mm vent split off a straight side is no corner: the side is what counts.
   const Study vent = parse_study(replace(kValid, "[0.2, 0], [0.2, 0.3]", "[0.2, 0], [0.2, 0.004], [0.2, 0.3]"),
