@@ -37,8 +37,10 @@ class Progress {
   Progress(const Study& study, bool quiet) : end_(study.dem.end), quiet_(quiet), terminal_(::isatty(STDERR_FILENO)) {}
 
   template <int dim>
-  // `final`: the run has ended (or stopped): printed whatever the time since the last line.
-  void update(const Simulation<dim>& sim, double wall_seconds, bool final = false) {
+  // `particle_steps`: the particles present summed over this process's steps
+  // (the count falls as particles leave). `final`: the run has ended (or
+  // stopped): printed whatever the time since the last line.
+  void update(const Simulation<dim>& sim, double wall_seconds, double particle_steps, bool final = false) {
     if (quiet_) return;
     if (!final && wall_seconds - last_print_ < (terminal_ ? 0.5 : 10.0)) return;
     last_print_ = wall_seconds;
@@ -48,8 +50,7 @@ class Progress {
     while (recent_.size() > 2 && wall_seconds - recent_[1].wall >= pace_window) recent_.pop_front();
     const Sample& from = recent_.front();
     const RunPace pace{from.time, sim.time(), from.cycle, sim.cycle(), wall_seconds - from.wall};
-    const double rate =
-        wall_seconds > 0 ? double(sim.cycle() - start_cycle_) * double(sim.particles().size()) / wall_seconds : 0.0;
+    const double rate = wall_seconds > 0 ? particle_steps / wall_seconds : 0.0;
     // The equilibrium measures of the last check (dem.end): mean and largest
     // unbalanced force ratio, and the share of the weight the walls do not
     // carry with how long it has stayed below its bound ("-" while a wall
@@ -72,10 +73,7 @@ class Progress {
     }
   }
   // Where this process took the run up (0, or the checkpoint resumed from).
-  void start_at(double time, long cycle) {
-    start_cycle_ = cycle;
-    recent_.assign(1, {0.0, time, cycle});
-  }
+  void start_at(double time, long cycle) { recent_.assign(1, {0.0, time, cycle}); }
   void finish() {
     if (!quiet_ && terminal_) fmt::print(stderr, "\n");
   }
@@ -84,7 +82,6 @@ class Progress {
   DemEnd end_;
   bool quiet_, terminal_;
   double last_print_ = -1e9;
-  long start_cycle_ = 0;
   static constexpr double pace_window = 30.0;  // s of run time
   struct Sample {
     double wall, time;

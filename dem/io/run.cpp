@@ -299,9 +299,9 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
       write_outflow_csv(dir, sim.departures());  // what left before the fault, also since the last checkpoint
       throw;
     }
-    progress.update(sim, seconds_since(start));
+    progress.update(sim, seconds_since(start), particle_steps);
   }
-  progress.update(sim, seconds_since(start), true);
+  progress.update(sim, seconds_since(start), particle_steps, true);
   progress.finish();
 
   if (!summary.interrupted) {
