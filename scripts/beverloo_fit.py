@@ -8,9 +8,12 @@ standard errors when every point has one, else equal): C enters linearly, so
 for each k its best C is a closed form and the residual is a function of k
 alone (the profile), minimised on a grid over k < min(D / d) and refined by
 golden section, then polished by Gauss-Newton in (C, k). The 95 % confidence
-intervals are +- t(0.975, n - 2) standard errors from the covariance
-s^2 (J^T W J)^-1 at the optimum (J the Jacobian of the model, s^2 the weighted
-residual over n - 2 degrees of freedom: only the weights' ratios count)."""
+intervals are +- z standard errors from the covariance at the optimum
+(z = 1.96 where the rates' errors set the scale, t(0.975, n - 2) where the
+scatter does) (J the Jacobian of the model): with the rates' errors,
+max(1, chi^2 / (n - 2)) (J^T S^-1 J)^-1, S = diag(sigma^2) (the errors set the
+scale, widened where the points scatter more than they say: Birge's rule);
+without, s^2 (J^T J)^-1, s^2 the residual over n - 2."""
 import math
 
 import numpy as np
@@ -100,12 +103,24 @@ def fit_beverloo(widths, rates, rho_b, g, d, sigma=None, k_min=-3.0):
         result["reason_no_interval"] = "2 points fix C and k exactly: no interval"
         return result
     J = jacobian(C, k)
-    s2 = float((w * residual ** 2).sum() / dof)
-    cov = s2 * np.linalg.inv(J.T @ (J * w[:, None]))
+    if weighted:
+        # The rates' own errors set the scale: (J^T S^-1 J)^-1 with S = diag(sigma^2),
+        # widened by chi^2/dof where the points scatter more than their errors say
+        # (Birge's rule; never narrowed where they scatter less).
+        w_abs = 1.0 / s[keep] ** 2
+        chi2_per_dof = float((w_abs * residual ** 2).sum() / dof)
+        cov = max(1.0, chi2_per_dof) * np.linalg.inv(J.T @ (J * w_abs[:, None]))
+        result["chi2_per_dof"] = chi2_per_dof
+    else:
+        # No errors given: the scatter about the law is the only scale.
+        s2 = float((w * residual ** 2).sum() / dof)
+        cov = s2 * np.linalg.inv(J.T @ (J * w[:, None]))
     se = np.sqrt(np.maximum(np.diag(cov), 0.0))
-    t = t975(dof)
+    # Errors known (the rates' own): the normal quantile; scale from the scatter: Student's t.
+    t = 1.959964 if weighted and result["chi2_per_dof"] <= 1.0 else t975(dof)
     result.update({"C_standard_error": float(se[0]), "k_standard_error": float(se[1]),
                    "C_ci95": [float(C - t * se[0]), float(C + t * se[0])],
                    "k_ci95": [float(k - t * se[1]), float(k + t * se[1])],
-                   "covariance": cov.tolist(), "t975": t})
+                   "covariance": cov.tolist(), "t975": t,
+                   "correlation": float(cov[0, 1] / (se[0] * se[1])) if se[0] > 0 and se[1] > 0 else float("nan")})
     return result

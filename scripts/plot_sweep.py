@@ -223,7 +223,13 @@ def discharge_plot(args, done, rows, x_key, others):
         D, W, sigma = get("width"), get("rate"), get("rate_standard_error")
         ax.errorbar(D * 1e3, W, yerr=np.nan_to_num(sigma), fmt="o", color=colour, capsize=3,
                     label=f"{label + ': ' if label else ''}DEM, steady rate +- standard error")
-        fit = fit_beverloo(D, W, get("bulk_density"), get("gravity"), get("mean_diameter"), sigma=sigma)
+        dimensions = {number(r.get("dem.dimension")) for r in done} - {None}
+        if dimensions - {2}:
+            # In 3D the rate is kg/s through a slot of the die's depth: not the 2D law's kg/s per metre.
+            fit = {"reason": "a 3D run: Beverloo's 2D law takes a rate per metre of slot; not fitted",
+                   "points": int(len(points))}
+        else:
+            fit = fit_beverloo(D, W, get("bulk_density"), get("gravity"), get("mean_diameter"), sigma=sigma)
         fit["law"] = "beverloo"
         fit["series"] = dict(zip(others, label_values))
         fits.append(fit)

@@ -45,20 +45,22 @@ void write_outflow_csv(const std::filesystem::path& dem_dir, const std::vector<D
   io::write_file_atomically(dem_dir / "outflow.csv", csv);
 }
 
-SteadyDischarge steady_discharge(const std::vector<Departure>& departures, const SteadyWindowRule& rule) {
+SteadyDischarge steady_discharge(const std::vector<Departure>& departures, double mass_remaining,
+                                 const SteadyWindowRule& rule) {
   SteadyDischarge s;
   if (departures.empty()) return s;
   // The running total after each departure, as outflow.csv's total_mass.
   std::vector<double> departed(departures.size());
   double total = 0.0;
   for (std::size_t i = 0; i < departures.size(); ++i) departed[i] = total += departures[i].mass;
-  const auto first_reaching = [&](double fraction) {
-    const double m = fraction * total;
+  const auto first_reaching = [&](double m) {
     return static_cast<std::size_t>(std::lower_bound(departed.begin(), departed.end(), m * (1.0 - 1e-12)) -
                                     departed.begin());
   };
-  const std::size_t first = first_reaching(rule.start_fraction);
-  const std::size_t last = std::min(first_reaching(rule.end_fraction), departures.size() - 1);
+  const double inventory = total + mass_remaining;
+  const std::size_t first = first_reaching(rule.start_fraction * total);
+  const std::size_t last = std::min(
+      first_reaching(std::min(rule.end_fraction * total, rule.inventory_fraction * inventory)), departures.size() - 1);
   if (last <= first) return s;
   s.window_start = departures[first].time;
   s.window_end = departures[last].time;

@@ -30,11 +30,16 @@ void write_outflow_csv(const std::filesystem::path& dem_dir, const std::vector<D
 
 // The steady-rate window: the departures from the one at which the departed
 // mass first reaches `start_fraction` of its final total to the one at which it
-// first reaches `end_fraction` of it. The first part is the start-up (the flow
-// forming above the outlet), the last the bin running low.
+// first reaches `end_fraction` of it, or `inventory_fraction` of all the powder
+// (what left and what is still in the die at the end), whichever comes first.
+// The first part is the start-up (the flow forming above the outlet); the end
+// stops before the bin runs low, also where it nearly empties (at least half
+// the powder still in it by default), so that a long run and a short one give
+// the same window where both reach it.
 struct SteadyWindowRule {
   double start_fraction = 0.2;
   double end_fraction = 0.7;
+  double inventory_fraction = 0.5;
   int blocks = 8;            // equal-time blocks whose rates give the rate's standard error
   long min_departures = 20;  // fewer in the window: no rate
 };
@@ -56,6 +61,8 @@ struct SteadyDischarge {
 // the mass that left in it over its duration; the standard error is their
 // standard deviation over sqrt(blocks). Consecutive departed masses are
 // correlated, so the slope's own least-squares error would be too small.
-SteadyDischarge steady_discharge(const std::vector<Departure>& departures, const SteadyWindowRule& rule = {});
+// `mass_remaining`: the powder still in the die at the end.
+SteadyDischarge steady_discharge(const std::vector<Departure>& departures, double mass_remaining,
+                                 const SteadyWindowRule& rule = {});
 
 }  // namespace diefill::dem

@@ -118,7 +118,9 @@ nlohmann::json discharge_json(const Study& study, const Simulation<dim>& sim, do
     edges.push_back(e.edge);
     width += e.length;
   }
-  const SteadyDischarge s = steady_discharge(sim.departures());
+  double remaining = 0.0;
+  for (const double m : sim.particles().mass) remaining += m;
+  const SteadyDischarge s = steady_discharge(sim.departures(), remaining);
   nlohmann::json json{{"edges", edges},
                       {"width", width},
                       {"opening_time", opening_time(study)},
@@ -339,7 +341,8 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
                               {"particle_steps_per_second", summary.particle_steps_per_second},
                               {"resumed", options.resume},
                               {"balance", balance_json(sim.balance())}};
-    if (!outflow.empty()) json["discharge"] = discharge_json(study, sim, book.bulk_solid_fraction);
+    // A discharge only where something left (an open-topped die that kept its powder has none).
+    if (!outflow.empty() && !sim.departures().empty()) json["discharge"] = discharge_json(study, sim, book.bulk_solid_fraction);
     io::write_file_atomically(dir / "summary.json", json.dump(2) + "\n");
   }
   return summary;

@@ -56,8 +56,40 @@ print(f"noisy: C = {f['C']:.4g} [{c0:.4g}, {c1:.4g}] (true 1.1), k = {f['k']:.4g
 sys.exit(0 if c0 < 1.1 < c1 and k0 < 1.2 < k1 and c1 - c0 < 0.2 and k1 - k0 < 1.0 else 1)
 PY
 
-# The intervals' coverage: 200 replicates with 3 % noise; the truth inside the 95 % interval of C and of k
-# in 88 % to 99 % of them (a binomial of 200 at 0.95 lies there with probability above 0.999).
+# The rates' errors set the intervals' scale: the same data (1 % noise) with errors given as 1 %
+# and as 4 %: the intervals widen with the stated errors (4x, to rounding of the fit), though the
+# scatter about the law is the same (a covariance scaled by the scatter would not change).
+make_csv_with_error() {  # FILE NOISE STATED
+  "$python" - "$@" <<'PY'
+import sys
+import numpy as np
+path, noise, stated = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
+rng = np.random.default_rng(5)
+with open(path, "w") as f:
+    f.write("point,die.open_edges,status,dem.discharge.width,dem.discharge.rate,dem.discharge.rate_standard_error,"
+            "dem.discharge.bulk_density,dem.discharge.gravity,dem.discharge.mean_diameter\n")
+    for i, D in enumerate([0.0132, 0.0176, 0.022, 0.0264, 0.0308, 0.0352]):
+        W = 1.0 * 6500.0 * np.sqrt(9.81) * (D - 1.3 * 0.0022) ** 1.5
+        f.write(f'p{i:03d},"[{i}]",done,{D!r},{W + rng.normal(0.0, noise * W)!r},{stated * W!r},6500.0,9.81,0.0022\n')
+PY
+}
+make_csv_with_error "$work/true-error.csv" 0.01 0.01
+make_csv_with_error "$work/stated-4x.csv" 0.01 0.04
+for name in true-error stated-4x; do
+  "$python" "$plot" "$work/$name.csv" -o "$work/plots" --fit-json "$work/$name.json" >"$work/out" 2>&1 || fail "$name: $(cat "$work/out")"
+done
+"$python" - "$work/true-error.json" "$work/stated-4x.json" <<'PY' || fail "the stated errors do not set the intervals"
+import json, sys
+a, b = (json.load(open(p))["fit"][0] for p in sys.argv[1:])
+ratio = (b["k_ci95"][1] - b["k_ci95"][0]) / (a["k_ci95"][1] - a["k_ci95"][0])
+print(f"errors stated 4x: k interval {ratio:.3g} x as wide; chi2/dof {a['chi2_per_dof']:.3g} and {b['chi2_per_dof']:.3g}")
+# With errors as stated chi2/dof may exceed 1 by chance and widen the first; the ratio lies between 1 and 4.
+sys.exit(0 if 1.5 < ratio <= 4.0 * 1.001 else 1)
+PY
+
+# The intervals' coverage: 200 replicates with 3 % noise, the errors given as 3 %: Birge's rule only
+# widens, so the truth lies inside the 95 % intervals of C and of k somewhat more often than 95 %
+# (0.97 to 0.99 with six points); accepted from 90 % (too narrow intervals fail) to 99.5 %.
 "$python" - "$source_dir/scripts" <<'PY' || fail "coverage"
 import sys
 import numpy as np
@@ -71,7 +103,7 @@ for _ in range(200):
     f = fit_beverloo(D, W0 * (1 + rng.normal(0, 0.03, D.size)), 6500.0, 9.81, 0.0022, sigma=0.03 * W0)
     hits += [f["C_ci95"][0] < 1.0 < f["C_ci95"][1], f["k_ci95"][0] < 1.5 < f["k_ci95"][1]]
 print(f"coverage of the 95 % intervals over 200 replicates: C {hits[0] / 200:.3f}, k {hits[1] / 200:.3f}")
-sys.exit(0 if np.all((hits >= 176) & (hits <= 198)) else 1)
+sys.exit(0 if np.all((hits >= 180) & (hits <= 199)) else 1)
 PY
 
 # Two widths: no fit, and the reason.
