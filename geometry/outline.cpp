@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace diefill::geometry {
@@ -211,6 +212,55 @@ std::vector<Edge> Outline::particle_walls() const {
     if (e.kind != EdgeKind::atmosphere) walls.push_back(e);
   }
   return walls;
+}
+
+std::vector<Gap> Outline::gaps_narrower_than(double width) const {
+  const int n = static_cast<int>(edges_.size());
+  auto sides_meet = [&](int i, int j) {
+    const auto [first_i, last_i] = side_edges_[i];
+    const auto [first_j, last_j] = side_edges_[j];
+    return first_i == first_j || (last_i + 1) % n == first_j || (last_j + 1) % n == first_i;
+  };
+  std::vector<Gap> gaps;
+  for (int i = 0; i < n; ++i) {
+    const Edge& a = edges_[i];
+    const Vec2 a_min = a.a.cwiseMin(a.b).array() - width, a_max = a.a.cwiseMax(a.b).array() + width;
+    for (int j = i + 1; j < n; ++j) {
+      const Edge& b = edges_[j];
+      if ((b.a.cwiseMax(b.b).array() < a_min.array()).any() || (b.a.cwiseMin(b.b).array() > a_max.array()).any()) {
+        continue;  // their bounding boxes are a width apart
+      }
+      if (sides_meet(i, j)) continue;
+      // Edges of a simple polygon that do not meet: their distance is that of
+      // an end of one to the other.
+      Gap gap{i, j, std::numeric_limits<double>::infinity(), a.a, b.a};
+      auto try_end = [&](const Vec2& end, const Edge& other, bool end_on_a) {
+        const Vec2 d = other.b - other.a;
+        const Vec2 foot = other.a + std::clamp((end - other.a).dot(d) / d.squaredNorm(), 0.0, 1.0) * d;
+        const double distance = (end - foot).norm();
+        if (distance >= gap.width) return;
+        gap.width = distance;
+        gap.on_a = end_on_a ? end : foot;
+        gap.on_b = end_on_a ? foot : end;
+      };
+      try_end(a.a, b, true);
+      try_end(a.b, b, true);
+      try_end(b.a, a, false);
+      try_end(b.b, a, false);
+      if (gap.width >= width) continue;
+      // Across the inside: the middle of the gap lies inside, and no other edge
+      // passes nearer it than its two edges do (that edge would make a gap of its own).
+      const Vec2 middle = 0.5 * (gap.on_a + gap.on_b);
+      if (!contains(middle)) continue;
+      const double slack = 1e-9 * (bounds_.max - bounds_.min).norm();
+      const bool clear = std::all_of(edges_.begin(), edges_.end(), [&](const Edge& e) {
+        return distance_to_segment(middle, e.a, e.b) >= 0.5 * gap.width - slack;
+      });
+      if (clear) gaps.push_back(gap);
+    }
+  }
+  std::stable_sort(gaps.begin(), gaps.end(), [](const Gap& x, const Gap& y) { return x.width < y.width; });
+  return gaps;
 }
 
 bool Outline::contains(const Vec2& p) const {

@@ -31,6 +31,14 @@ struct Edge {
   double length() const { return (b - a).norm(); }
 };
 
+// Two edges of the outline that face each other across its inside, and their
+// closest points: a passage `width` wide between them.
+struct Gap {
+  int edge_a = 0, edge_b = 0;  // edge_a < edge_b
+  double width = 0.0;
+  Vec2 on_a = Vec2::Zero(), on_b = Vec2::Zero();
+};
+
 // Thrown when vertices do not make a valid outline; the message says what to change.
 struct OutlineError : std::runtime_error {
   using std::runtime_error::runtime_error;
@@ -76,6 +84,12 @@ class Outline {
   double side_length(int i) const { return side_lengths_.at(i); }
   // The first and last edge of that side (both `i` for an edge that is not split).
   std::pair<int, int> side_edges(int i) const { return side_edges_.at(i); }
+
+  // The gaps narrower than `width` between edges on straight sides that do not
+  // meet (a corner or a split edge is no gap), across the inside (not across
+  // the solid between two pockets), narrowest first. Edges on sides that meet
+  // are left out: their distance is zero at the corner.
+  std::vector<Gap> gaps_narrower_than(double width) const;
 
   bool operator==(const Outline& other) const {
     return vertices_ == other.vertices_ && kinds_ == other.kinds_;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cmath>
 
 #include "geometry/drawing_outline.hpp"
 #include "geometry/study_readers.hpp"
@@ -16,6 +17,36 @@ std::string DrawnOutline::invalid_outline(const std::string& what) const {
       "are in metres; edge i runs from its corner i to corner i + 1, in the drawing's order, from 0).",
       source, what);
 }
+
+namespace {
+
+// An SVG whose page has an absolute size says how large its user unit is: a
+// `units` that disagrees (px read as mm, 3.78 times too large) is refused as
+// a DXF's $INSUNITS that disagrees is.
+void refuse_units_the_drawing_contradicts(StudySection& d, const std::filesystem::path& file, const std::string& unit,
+                                          double per_metre, const UserUnitSize& drawn) {
+  auto agrees = [&](double unit_per_metre) {
+    return std::abs(drawn.metres * unit_per_metre - 1.0) <= UserUnitSize::rounding;
+  };
+  if (agrees(per_metre)) return;
+  std::string fix;
+  for (const DrawingUnit& u : drawing_units) {
+    if (agrees(u.per_metre)) fix = fmt::format("Set units = \"{}\"", u.name);
+  }
+  if (fix.empty()) {
+    std::string names;
+    for (const DrawingUnit& u : drawing_units) names += fmt::format("{}{}", names.empty() ? "" : ", ", u.name);
+    fix = fmt::format(
+        "No unit that units takes ({}) is that size: scale the drawing so that its width and height are its "
+        "viewBox's size in one of them (Inkscape: Document Properties, scale 1 user unit per mm)",
+        names);
+  }
+  d.fail("units", fmt::format("the drawing {} gives its page a size: its {} makes one user unit {:.4g} {} ({:.4g} m), "
+                              "not 1 {}. {}.",
+                              file.string(), drawn.source, drawn.metres * per_metre, unit, drawn.metres, unit, fix));
+}
+
+}  // namespace
 
 std::optional<DrawnOutline> read_die_drawing(StudySection& die) {
   const bool drawn = die.has("drawing");
@@ -62,11 +93,12 @@ std::optional<DrawnOutline> read_die_drawing(StudySection& die) {
                                 "({}), or change the drawing's.",
                                 file.string(), *polygon.declared_unit, unit, allowed_units));
   }
-  d.finish();
-
   const double per_metre = std::find_if(std::begin(drawing_units), std::end(drawing_units), [&](const DrawingUnit& u) {
                              return u.name == unit;
                            })->per_metre;
+  if (polygon.user_unit) refuse_units_the_drawing_contradicts(d, file, unit, per_metre, *polygon.user_unit);
+  d.finish();
+
   DrawnOutline result;
   result.source = fmt::format("{} of {}", polygon.name, file.string());
   // Divided, not multiplied by 1 / per_metre: 120 mm / 1000 is 0.12 to the last bit.

@@ -90,6 +90,30 @@ void refuse_sides_shorter_than_a_particle(StudySection& s, const Outline& outlin
   }
 }
 
+// Two edges closer than the largest particle across the die's inside leave a
+// passage no particle passes and a sliver the CFD mesh cannot resolve; a
+// drawing's slip makes such gaps. No shipped or test study has one (the
+// narrowest, ci-small's step beside its vent, is 2 diameters wide); a feed
+// shoe's plate gap is between wall sets, not outline edges, and not seen here.
+void refuse_gaps_narrower_than_a_particle(StudySection& s, const Outline& outline, double radius_max) {
+  const double diameter = 2.0 * radius_max;
+  const std::vector<Gap> gaps = outline.gaps_narrower_than(diameter);
+  if (gaps.empty()) return;
+  const Gap& g = gaps.front();
+  auto edge = [&](int i) {
+    const Edge& e = outline.edges()[i];
+    return fmt::format("edge {} from ({}, {}) to ({}, {})", i, e.a.x(), e.a.y(), e.b.x(), e.b.y());
+  };
+  s.fail(
+      "radius_max",
+      fmt::format("the die outline's {} and {} come within {:.4g} m of each other across the die, between ({}, {}) "
+                  "and ({}, {}): a gap narrower than the largest particle's diameter {:.4g} m (2 radius_max), "
+                  "which no particle passes and the CFD mesh cannot resolve{}. Widen the gap or close it, or use "
+                  "smaller particles.",
+                  edge(g.edge_a), edge(g.edge_b), g.width, g.on_a.x(), g.on_a.y(), g.on_b.x(), g.on_b.y(), diameter,
+                  gaps.size() > 1 ? fmt::format(" ({} pairs of edges in all are closer than that)", gaps.size()) : ""));
+}
+
 }  // namespace
 
 Powder read_powder(StudySection s, const Die& die) {
@@ -101,6 +125,7 @@ Powder read_powder(StudySection s, const Die& die) {
     s.fail("radius_min", fmt::format("is larger than radius_max = {}; radius_min must be <= radius_max.", p.radius_max));
   }
   refuse_sides_shorter_than_a_particle(s, die.outline, p.radius_max);
+  refuse_gaps_narrower_than_a_particle(s, die.outline, p.radius_max);
   // The contact law and its own keys; a key of another law is an error, not ignored.
   p.contact_law = read_model_choice(s, "contact_model", p.contact_law);
   std::visit(

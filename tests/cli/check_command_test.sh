@@ -73,6 +73,11 @@ expect_error crossing "crossing.toml:.*edge 6 from .* and edge 8 from .* cross a
 # The baffle's underside (edge 7, 0.04 m) is shorter than a particle of radius 0.025 m.
 expect_error short-side "powder.radius_max = 0.025: the die outline's edge 7 from .* is 0.04 m long, shorter than the largest particle's diameter 0.05 m" -- \
   check "$model1" --set powder.radius_max=0.025
+# The baffle lowered to 0.01 m above the main section's floor (its passage region with it):
+# a gap no particle of 12 mm passes, refused naming the floor and the baffle's underside.
+sed 's/\[0.34, 0.25\],  # 7/[0.34, 0.16],  # 7/; s/\[0.30, 0.25\],  # 8/[0.30, 0.16],  # 8/' "$model1" >"$work/neck.toml"
+expect_error neck "powder.radius_max = 0.006: the die outline's edge 0 from .* and edge 7 from \(0.34, 0.16\) to \(0.3, 0.16\) come within 0.01 m of each other.*diameter 0.012 m" -- \
+  check "$work/neck.toml" --set 'die.regions.passage={min = [0.30, 0.15], max = [0.34, 0.16]}'
 # Drawing onto the study file itself is refused, and the study kept.
 cp "$model1" "$work/keep.toml"
 expect_error svg-onto-study "--svg .*keep.toml: that is the study file itself" -- check "$work/keep.toml" --svg "$work/keep.toml"

@@ -1,7 +1,8 @@
 // Shows that a die outline read from a DXF or SVG drawing is the outline its
 // corners would give inline (in the drawing's vertex order, so edge numbers
-// hold), and that every drawing that holds no usable outline is refused with a
-// message naming the study file, the key, the drawing and what to change.
+// hold), and that every drawing that holds no usable outline, or whose own unit
+// contradicts `units`, is refused with a message naming the study file, the
+// key, the drawing and what to change.
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -112,6 +113,19 @@ TEST(DrawingOutline, SvgTransformsOfTheElementAndItsGroupsCompose) {
   for (std::size_t i = 0; i < expected.size(); ++i) {
     EXPECT_EQ(s.die.outline.vertices()[i], expected[i]) << "corner " << i;
   }
+}
+
+// A <rect> in a translated layer, on a page in points that makes a user unit 1 mm
+// (595.3 pt is 210.009 mm: within rounding): its corners (x, y), (x + w, y),
+// (x + w, y + h), (x, y + h) flipped, so edge 0 is the top. Exact: whole
+// millimetres / 1000 round as the literals.
+TEST(DrawingOutline, SvgRectGivesItsCornersTopEdgeFirst) {
+  const Study s = load_beside_drawings(die_only_study(R"({ file = "rect-pt-page.svg", units = "mm", id = "die" })",
+                                                      "[0]", "{ min = [0.02, 0.1], max = [0.1, 0.26] }"));
+  // translate(10, 20) puts (0, 0) at (10, 20), the flip about y = 297 at (10, 277) mm.
+  const std::vector<Vec2> expected{{0.01, 0.277}, {0.11, 0.277}, {0.11, 0.077}, {0.01, 0.077}};
+  EXPECT_EQ(s.die.outline.vertices(), expected);
+  EXPECT_EQ(s.die.outline.edges()[0].kind, geometry::EdgeKind::atmosphere);
 }
 
 // A study read from a drawing prints its corners as outline, which loads back
@@ -254,11 +268,11 @@ TEST_F(DrawingRefusal, NoPolylineSaysWhatTheDrawingHolds) {
                {"die.drawing.file", "die.dxf", "no LWPOLYLINE or POLYLINE", "2 LINE", "closed polyline"});
   expect_error(study_reading("die.dxf", dxf(lwpolyline("0", 1, kSquare)), "units = \"mm\", layer = \"die\""),
                {"no LWPOLYLINE or POLYLINE on layer 'die'", "on layers '0'"});
-  expect_error(study_reading("die.svg", svg("<rect width=\"1\" height=\"1\"/>")),
-               {"die.drawing.file", "no <path>, <polygon> or <polyline>"});
+  expect_error(study_reading("die.svg", svg("<circle r=\"1\"/>")),
+               {"die.drawing.file", "no <path>, <polygon>, <polyline> or <rect>"});
   expect_error(
       study_reading("die.svg", svg("<path id=\"a\" d=\"M 0 0 H 1 V 1 H 0 Z\"/>"), "units = \"mm\", id = \"b\""),
-      {"no <path>, <polygon> or <polyline> with id \"b\"", "the ids it has: \"a\""});
+      {"no <path>, <polygon>, <polyline> or <rect> with id \"b\"", "the ids it has: \"a\""});
 }
 
 TEST_F(DrawingRefusal, SeveralCandidatesNeedALayerOrAnId) {
@@ -301,6 +315,63 @@ TEST_F(DrawingRefusal, SelfCrossingOutlineSaysItCameFromTheDrawing) {
       die_only_study(fmt_drawing((folder_ / "die.dxf").string(), "units = \"mm\""), "[0]",
                      "{ min = [0.0, 0.0], max = [0.01, 0.01] }"),
       {"die.drawing = ", "the LWPOLYLINE on layer 'die'", "die.dxf", "is not a valid outline", "Change the drawing"});
+}
+
+// ci-small.svg with its root's width and height replaced.
+std::string ci_small_svg_with_page(const std::string& width, const std::string& height) {
+  return replace(replace(read_text(kDrawings + "/ci-small.svg"), "width=\"160mm\"", "width=\"" + width + "\""),
+                 "height=\"380mm\"", "height=\"" + height + "\"");
+}
+
+// A page size that makes a user unit 1 mm, however it is written, agrees with
+// units = "mm": 453.5 pt is 159.99 mm (rounding, within 1 %), a plain number is
+// px (604.7 px is 159.99 mm), and a page in % gives no size, so units is taken.
+TEST_F(DrawingRefusal, SvgPageSizeThatAgreesWithUnitsLoads) {
+  for (const auto& [width, height] : std::vector<std::pair<std::string, std::string>>{
+           {"16cm", "38cm"}, {"453.5pt", "1077.2pt"}, {"604.7", "1436.2"}, {"100%", "100%"}}) {
+    const Study s = parse_study(study_reading("die.svg", ci_small_svg_with_page(width, height)), "ok.toml");
+    EXPECT_EQ(s.die.outline, inline_ci_small().die.outline) << "width=" << width;
+  }
+}
+
+// An old Inkscape page: 210 mm over 793.7 user units, so a user unit is a px, and
+// units = "mm" would make the die 3.78 times too large.
+TEST_F(DrawingRefusal, SvgPageSizeThatContradictsUnits) {
+  expect_error(ci_small_with(fmt_drawing(kDrawings + "/a4-px-user-units.svg", "units = \"mm\"")),
+               {"die.drawing.units", "a4-px-user-units.svg", "width=\"210mm\" over its viewBox's width 793.7",
+                "one user unit 0.2646 mm", "not 1 mm", "No unit that units takes (m, cm, mm, in)"});
+  // A page in cm with user units in cm: the unit that fits is named.
+  expect_error(study_reading("die.svg", ci_small_svg_with_page("160cm", "380cm")),
+               {"die.drawing.units", "one user unit 10 mm", "Set units = \"cm\""});
+  // preserveAspectRatio="none" on a page of another shape stretches x and y apart.
+  expect_error(study_reading("die.svg", replace(ci_small_svg_with_page("160mm", "190mm"),
+                                                "viewBox=", "preserveAspectRatio=\"none\" viewBox=")),
+               {"die.drawing.file", "stretch its viewBox by different amounts"});
+}
+
+TEST_F(DrawingRefusal, SvgRectsThatAreNoOutline) {
+  expect_error(study_reading("die.svg", svg("<rect id=\"die\" width=\"100\" height=\"50\" rx=\"5\"/>")),
+               {"die.drawing.file", "<rect id=\"die\"> (line 1)", "rounded corners", "square corners"});
+  expect_error(study_reading("die.svg", svg("<rect width=\"100\"/>")), {"<rect>", "needs both > 0"});
+  expect_error(study_reading("die.svg", svg("<rect width=\"100mm\" height=\"50\"/>")),
+               {"<rect>", "width=\"100mm\"", "not a number in user units"});
+}
+
+// A copy of the outline drawn by <use> (an Inkscape clone) is refused, naming
+// both; a <use> of something else is left alone, as a transform on the root is not.
+TEST_F(DrawingRefusal, SvgUseOfTheOutlineAndRootTransform) {
+  const std::string square = "<path id=\"die\" d=\"M 0 0 H 100 V 100 H 0 Z\"/>";
+  expect_error(study_reading("die.svg", svg("<defs>" + square + "</defs><use href=\"#die\" x=\"10\"/>")),
+               {"die.drawing.file", "<use> (line 1) draws a copy of <path id=\"die\"> (line 1)", "Unlink Clone"});
+  expect_error(study_reading("die.svg", svg("<g id=\"layer\">" + square +
+                                            "</g><use id=\"copy\" xlink:href=\"#layer\" x=\"10\"/>")),
+               {"<use id=\"copy\">", "draws a copy of <path id=\"die\">"});
+  const std::string ci_small = read_text(kDrawings + "/ci-small.svg");
+  const std::string with_logo =
+      replace(ci_small, "</svg>", "<symbol id=\"logo\"><circle r=\"5\"/></symbol><use href=\"#logo\"/></svg>");
+  EXPECT_EQ(parse_study(study_reading("die.svg", with_logo), "ok.toml").die.outline, inline_ci_small().die.outline);
+  expect_error(study_reading("die.svg", replace(ci_small, "<svg ", "<svg transform=\"scale(2)\" ")),
+               {"die.drawing.file", "root <svg> has transform=\"scale(2)\"", "onto a <g>"});
 }
 
 }  // namespace

@@ -252,5 +252,42 @@ TEST(Outline, EachSelfIntersectionNamesItsEdges) {
   expect_message({{0, 0}, {2, 2}, {1, 1}, {0, 2}}, "edge 1 from (2, 2) to (1, 1) doubles back over the edge before it");
 }
 
+// A square bin with a baffle hanging from its lid to 0.05 above the floor:
+// the passage under it is the gap, 0.05 wide, between the floor (edge 0) and
+// the baffle's faces (edges 3, 4, 5). Exact: differences of decimals that are
+// the same double (0.05 - 0).
+TEST(Outline, GapUnderABaffleNamesTheEdgesOnEitherSide) {
+  const Outline o({{0, 0}, {1, 0}, {1, 1}, {0.6, 1}, {0.6, 0.05}, {0.4, 0.05}, {0.4, 1}, {0, 1}},
+                  std::vector<K>(8, K::wall));
+  const std::vector<Gap> gaps = o.gaps_narrower_than(0.1);
+  ASSERT_EQ(gaps.size(), 3u);
+  for (const Gap& g : gaps) {
+    EXPECT_EQ(g.edge_a, 0);
+    EXPECT_DOUBLE_EQ(g.width, 0.05);
+    EXPECT_DOUBLE_EQ(g.on_a.y(), 0.0);
+    EXPECT_DOUBLE_EQ(g.on_b.y(), 0.05);
+  }
+  EXPECT_EQ(gaps[0].edge_b, 3);
+  EXPECT_EQ(gaps[1].edge_b, 4);
+  EXPECT_EQ(gaps[2].edge_b, 5);
+  // A gap as wide as the width asked about is not narrower than it.
+  EXPECT_TRUE(o.gaps_narrower_than(0.05).empty());
+}
+
+// What is no gap: two pockets' sides 0.01 apart across the solid wall between
+// them (not across the inside); a split side's parts (a 0.005 vent); sides
+// that meet at a corner.
+TEST(Outline, NoGapAcrossTheSolidAlongASplitSideOrAtACorner) {
+  const Outline pockets({{0, 0}, {0.495, 0}, {0.495, 0.5}, {0.505, 0.5}, {0.505, 0}, {1, 0}, {1, 1}, {0, 1}},
+                        std::vector<K>(8, K::wall));
+  EXPECT_TRUE(pockets.gaps_narrower_than(0.02).empty());
+  const Outline vent({{0, 0}, {0.5, 0}, {0.505, 0}, {1, 0}, {1, 1}, {0, 1}},
+                     {K::wall, K::vent, K::wall, K::wall, K::wall, K::atmosphere});
+  EXPECT_TRUE(vent.gaps_narrower_than(0.01).empty());
+  // A thin wedge: its two long sides meet at the tip, which is no passage.
+  const Outline wedge({{0, 0}, {1, 0}, {0, 0.01}}, std::vector<K>(3, K::wall));
+  EXPECT_TRUE(wedge.gaps_narrower_than(0.1).empty());
+}
+
 }  // namespace
 }  // namespace diefill::geometry

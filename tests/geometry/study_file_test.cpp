@@ -307,6 +307,22 @@ TEST(StudyFileErrors, SideShorterThanAParticle) {
   EXPECT_EQ(vent.die.outline.edges().size(), 5u);
 }
 
+// A shelf from the right wall, between the bottom region and the fill, reaching
+// to 5 mm from the left wall: a passage narrower than the 10 mm particles,
+// refused naming both edges, the gap and the diameter.
+TEST(StudyFileErrors, GapNarrowerThanAParticle) {
+  const std::string shelf =
+      replace(replace(kValid, "[0.2, 0], [0.2, 0.3]",
+                      "[0.2, 0], [0.2, 0.11], [0.005, 0.11], [0.005, 0.14], [0.2, 0.14], [0.2, 0.3]"),
+              "open_edges = [2]", "open_edges = [6]");
+  expect_error(shelf, {"powder.radius_max = 0.005", "edge 2 from (0.2, 0.11) to (0.005, 0.11)",
+                       "edge 7 from (0, 0.3) to (0, 0)", "come within 0.005 m of each other",
+                       "narrower than the largest particle's diameter 0.01 m", "3 pairs of edges"});
+  // The shelf 10 mm from the wall leaves a gap of one diameter, which a particle passes.
+  EXPECT_NO_THROW(
+      parse_study(replace(shelf, "[0.005, 0.11], [0.005, 0.14]", "[0.01, 0.11], [0.01, 0.14]"), "shelf.toml"));
+}
+
 TEST(StudyFileErrors, RegionOutsideTheDie) {
   expect_error(replace(kValid, "bottom = { min = [0, 0], max = [0.2, 0.1] }",
                        "bottom = { min = [0, 0], max = [0.25, 0.1] }"),
