@@ -19,6 +19,41 @@ double distance_to_segment(const geometry::Vec2& p, const geometry::Vec2& a, con
   return (p - (a + t * ab)).norm();
 }
 
+// Cell faces along one axis: through every coordinate of `at` (sorted), each
+// interval cut into cells of about cell_size, and one more cell of its
+// neighbour's width beyond the first and the last.
+std::vector<double> faces_through(std::vector<double> at, double cell_size) {
+  std::sort(at.begin(), at.end());
+  at.erase(std::unique(at.begin(), at.end()), at.end());
+  std::vector<double> faces;
+  for (std::size_t k = 0; k + 1 < at.size(); ++k) {
+    const int n = cells_on(at[k + 1] - at[k], cell_size);
+    for (int c = 0; c < n; ++c) faces.push_back(at[k] + (at[k + 1] - at[k]) * c / n);
+  }
+  faces.push_back(at.back());
+  const double first = faces[1] - faces[0], last = faces[faces.size() - 1] - faces[faces.size() - 2];
+  faces.insert(faces.begin(), faces.front() - first);
+  faces.push_back(faces.back() + last);
+  return faces;
+}
+
+// blockMesh's multi-section grading along one axis: a section (its share of
+// the length, of the cells, expansion 1) per run of equal cells.
+std::string sections(const std::vector<double>& faces) {
+  const double length = faces.back() - faces.front();
+  const auto cells = static_cast<double>(faces.size() - 1);
+  std::string out = "(";
+  std::size_t start = 0;
+  for (std::size_t k = 1; k < faces.size(); ++k) {
+    const bool run_ends = k + 1 == faces.size() ||
+                          std::abs((faces[k + 1] - faces[k]) - (faces[k] - faces[k - 1])) > 1e-9 * length;
+    if (!run_ends) continue;
+    out += fmt::format(" ({} {} 1)", (faces[k] - faces[start]) / length, static_cast<double>(k - start) / cells);
+    start = k;
+  }
+  return out + " )";
+}
+
 // The OpenFOAM type of an edge kind's patch, as block_mesh_dict gives it.
 const char* patch_type(geometry::EdgeKind kind) { return kind == geometry::EdgeKind::wall ? "wall" : "patch"; }
 
@@ -28,15 +63,23 @@ SnappyMesh plan_snappy_mesh(const geometry::Outline& outline, double cell_size, 
   if (!(cell_size > 0.0)) throw std::invalid_argument("plan_snappy_mesh: the cell size must be > 0.");
   SnappyMesh mesh;
   const geometry::Box bounds = outline.bounding_box();
-  // One cell beyond the bounding box on every side: the surface never lies on
-  // the background's boundary, and the outline's extreme axis-parallel edges
-  // (a floor, a top) lie on background cell faces, where snapping is exact.
-  const int nx = cells_on(bounds.width(), cell_size), ny = cells_on(bounds.height(), cell_size);
-  const double dx = bounds.width() / nx, dy = bounds.height() / ny;
-  mesh.nx = nx + 2;
-  mesh.ny = ny + 2;
-  mesh.background.min = bounds.min - geometry::Vec2(dx, dy);
-  mesh.background.max = bounds.max + geometry::Vec2(dx, dy);
+  // Cell faces through every axis-parallel edge (a floor, a wall, the ends of
+  // a vent on one) and the bounding box, so that those edges lie on cell faces
+  // and are meshed exactly; one cell beyond the bounding box on every side, so
+  // that the surface never lies on the background's boundary.
+  std::vector<double> xs{bounds.min.x(), bounds.max.x()}, ys{bounds.min.y(), bounds.max.y()};
+  for (const geometry::Edge& e : outline.edges()) {
+    if (e.a.x() == e.b.x()) xs.insert(xs.end(), {e.a.x()});
+    if (e.a.y() == e.b.y()) ys.insert(ys.end(), {e.a.y()});
+    if (e.a.x() == e.b.x()) ys.insert(ys.end(), {e.a.y(), e.b.y()});
+    if (e.a.y() == e.b.y()) xs.insert(xs.end(), {e.a.x(), e.b.x()});
+  }
+  mesh.x_faces = faces_through(xs, cell_size);
+  mesh.y_faces = faces_through(ys, cell_size);
+  mesh.nx = static_cast<int>(mesh.x_faces.size()) - 1;
+  mesh.ny = static_cast<int>(mesh.y_faces.size()) - 1;
+  mesh.background.min = {mesh.x_faces.front(), mesh.y_faces.front()};
+  mesh.background.max = {mesh.x_faces.back(), mesh.y_faces.back()};
   mesh.two_d = depth <= 0.0;
   mesh.z_max = mesh.two_d ? cell_size : depth;
   mesh.nz = mesh.two_d ? 1 : cells_on(depth, cell_size);
@@ -48,8 +91,8 @@ SnappyMesh plan_snappy_mesh(const geometry::Outline& outline, double cell_size, 
   }
 
   BlockMesh& inside = mesh.cells_inside;
-  for (int i = 0; i <= mesh.nx; ++i) inside.x_breaks.push_back(mesh.background.min.x() + i * dx);
-  for (int j = 0; j <= mesh.ny; ++j) inside.y_breaks.push_back(mesh.background.min.y() + j * dy);
+  inside.x_breaks = mesh.x_faces;
+  inside.y_breaks = mesh.y_faces;
   inside.x_cells.assign(static_cast<size_t>(mesh.nx), 1);
   inside.y_cells.assign(static_cast<size_t>(mesh.ny), 1);
   inside.z_min = mesh.z_min;
@@ -59,7 +102,8 @@ SnappyMesh plan_snappy_mesh(const geometry::Outline& outline, double cell_size, 
   double deepest = -1.0;
   for (int j = 0; j < mesh.ny; ++j) {
     for (int i = 0; i < mesh.nx; ++i) {
-      const geometry::Vec2 centre(mesh.background.min.x() + (i + 0.5) * dx, mesh.background.min.y() + (j + 0.5) * dy);
+      const geometry::Vec2 centre(0.5 * (mesh.x_faces[static_cast<size_t>(i)] + mesh.x_faces[static_cast<size_t>(i) + 1]),
+                                  0.5 * (mesh.y_faces[static_cast<size_t>(j)] + mesh.y_faces[static_cast<size_t>(j) + 1]));
       if (!outline.contains(centre)) continue;
       BlockMesh::Block b;
       b.i = i;
@@ -97,16 +141,18 @@ std::string background_block_mesh_dict(const SnappyMesh& mesh) {
                  : "    walls\n    {\n        type wall;\n        faces ((4 5 6 7) (0 3 2 1));\n    }\n";
   return fmt::format(
       "// Written by diefill: the background box of snappyHexMesh, the die's bounding box\n"
-      "// and one cell around it, cells of cfd.cell_size.\n\n"
+      "// and one cell around it, cells of about cfd.cell_size with faces through every\n"
+      "// axis-parallel edge of the die (one section of the grading per run of equal cells).\n\n"
       "scale 1;\n\nvertices\n(\n"
       "    ({0} {1} {4})\n    ({2} {1} {4})\n    ({2} {3} {4})\n    ({0} {3} {4})\n"
       "    ({0} {1} {5})\n    ({2} {1} {5})\n    ({2} {3} {5})\n    ({0} {3} {5})\n"
-      ");\n\nblocks\n(\n    hex (0 1 2 3 4 5 6 7) ({6} {7} {8}) simpleGrading (1 1 1)\n);\n\nedges\n(\n);\n\n"
+      ");\n\nblocks\n(\n    hex (0 1 2 3 4 5 6 7) ({6} {7} {8}) simpleGrading ({10} {11} 1)\n);\n\nedges\n(\n);\n\n"
       "boundary\n(\n"
       "    // Outside the die: snappyHexMesh removes these cells, createPatch the empty patch.\n"
       "    background\n    {{\n        type patch;\n        faces ((0 4 7 3) (1 2 6 5) (0 1 5 4) (3 7 6 2));\n    }}\n"
       "{9});\n\nmergePatchPairs\n(\n);\n",
-      lo.x(), lo.y(), hi.x(), hi.y(), mesh.z_min, mesh.z_max, mesh.nx, mesh.ny, mesh.nz, front_back);
+      lo.x(), lo.y(), hi.x(), hi.y(), mesh.z_min, mesh.z_max, mesh.nx, mesh.ny, mesh.nz, front_back,
+      sections(mesh.x_faces), sections(mesh.y_faces));
 }
 
 std::string die_surface_stl(const geometry::Outline& outline, const SnappyMesh& mesh) {

@@ -1,8 +1,9 @@
 #pragma once
 // The snappyHexMesh plan of a die whose outline has slanted edges (blockMesh
 // stays the route for rectilinear outlines, where it is exact): a background
-// blockMesh box of the study's cell size one cell beyond the outline's
-// bounding box, the outline extruded through the thickness as an STL surface
+// blockMesh box one cell beyond the outline's bounding box, cells of about the
+// study's cell size with faces through every axis-parallel edge (so those are
+// meshed exactly), the outline extruded through the thickness as an STL surface
 // with one solid per patch (walls, atmosphere, vent), castellated on it
 // without refinement or layers: the cells kept are the background's whose
 // centre lies inside the die, a staircase along a slanted wall. Not snapped:
@@ -26,6 +27,9 @@ namespace diefill::cfd {
 struct SnappyMesh {
   geometry::Box background;         // x-y extent of the background box
   int nx = 1, ny = 1, nz = 1;       // background cells
+  // The background's cell faces along x and y (nx + 1, ny + 1 of them): through
+  // every axis-parallel edge's coordinates, cells of about the cell size.
+  std::vector<double> x_faces, y_faces;
   double z_min = 0.0, z_max = 0.0;  // the mesh's thickness: one cell in 2D, the die depth in 3D
   bool two_d = true;
   std::vector<geometry::EdgeKind> surface_kinds;    // the kinds of edge the outline has: one STL solid each
@@ -35,8 +39,6 @@ struct SnappyMesh {
   // is on the die's side), so the start fill and the cell count are exact.
   BlockMesh cells_inside;
 
-  double cell_width() const { return background.width() / nx; }
-  double cell_height() const { return background.height() / ny; }
 };
 
 // `cell_size` > 0. In 2D (depth 0) the mesh is one cell of cell_size thick.

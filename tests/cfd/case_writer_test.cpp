@@ -45,6 +45,9 @@ struct ParsedDict {
   struct Hex {
     std::array<int, 8> v;
     std::array<int, 3> n;
+    // Per axis, the cell faces as fractions of the block's length (0 to 1):
+    // uniform, or blockMesh's multi-section grading (sections of expansion 1).
+    std::array<std::vector<double>, 3> faces;
   };
   std::vector<Hex> hexes;
   std::map<std::string, std::vector<std::array<int, 4>>> patches;
@@ -58,12 +61,44 @@ ParsedDict parse_dict(const std::string& text) {
   for (std::sregex_iterator it(vertices.begin(), vertices.end(), vertex), end; it != end; ++it) {
     d.vertices.push_back({std::stod((*it)[1]), std::stod((*it)[2]), std::stod((*it)[3])});
   }
-  const std::regex hex(R"(hex \(([0-9 ]+)\) \((\d+) (\d+) (\d+)\) simpleGrading \(1 1 1\))");
+  const std::regex hex(R"(hex \(([0-9 ]+)\) \((\d+) (\d+) (\d+)\) simpleGrading \((.*)\)\n)");
   for (std::sregex_iterator it(text.begin(), text.end(), hex), end; it != end; ++it) {
     ParsedDict::Hex h;
     std::istringstream corners((*it)[1].str());
     for (int& c : h.v) corners >> c;
     h.n = {std::stoi((*it)[2]), std::stoi((*it)[3]), std::stoi((*it)[4])};
+    // Each axis's grading: "1", or "( (length cells 1) ... )" with fractions
+    // OpenFOAM normalises; a section takes round(cells fraction x n) cells.
+    const std::string grading = (*it)[5];
+    std::size_t at = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      while (grading[at] == ' ') ++at;
+      std::vector<std::array<double, 2>> parts;  // (length fraction, cell fraction)
+      if (grading[at] == '(') {
+        const std::size_t close = grading.find(" )", at);
+        const std::string list = grading.substr(at + 1, close - at - 1);
+        const std::regex section(R"(\(([-0-9.e]+) ([-0-9.e]+) 1\))");
+        for (std::sregex_iterator p(list.begin(), list.end(), section), e; p != e; ++p) {
+          parts.push_back({std::stod((*p)[1]), std::stod((*p)[2])});
+        }
+        at = close + 2;
+      } else {
+        EXPECT_EQ(grading[at], '1') << grading;
+        parts.push_back({1.0, 1.0});
+        ++at;
+      }
+      double length = 0.0, cells = 0.0;
+      for (const auto& part : parts) length += part[0], cells += part[1];
+      std::vector<double>& faces = h.faces[static_cast<std::size_t>(axis)];
+      faces.push_back(0.0);
+      double start = 0.0;
+      for (const auto& part : parts) {
+        const long n = std::lround(part[1] / cells * h.n[static_cast<std::size_t>(axis)]);
+        for (long c = 1; c <= n; ++c) faces.push_back(start + part[0] / length * static_cast<double>(c) / n);
+        start += part[0] / length;
+      }
+      EXPECT_EQ(static_cast<int>(faces.size()) - 1, h.n[static_cast<std::size_t>(axis)]) << grading;
+    }
     d.hexes.push_back(h);
   }
   const std::string boundary = text.substr(text.find("boundary"));
@@ -285,12 +320,13 @@ double case_start_mass(const fs::path& dir, const std::string& powder_field, dou
     for (const ParsedDict::Hex& h : mesh.hexes) {
       const auto& lo = mesh.vertices[static_cast<size_t>(h.v[0])];
       const auto& hi = mesh.vertices[static_cast<size_t>(h.v[2])];
-      const double w = (hi[0] - lo[0]) / h.n[0], hgt = (hi[1] - lo[1]) / h.n[1];
-      for (int i = 0; i < h.n[0]; ++i) {
-        for (int j = 0; j < h.n[1]; ++j) {
-          const double cx = lo[0] + (i + 0.5) * w, cy = lo[1] + (j + 0.5) * hgt;
+      const auto x = [&](std::size_t i) { return lo[0] + h.faces[0][i] * (hi[0] - lo[0]); };
+      const auto y = [&](std::size_t j) { return lo[1] + h.faces[1][j] * (hi[1] - lo[1]); };
+      for (std::size_t i = 0; i + 1 < h.faces[0].size(); ++i) {
+        for (std::size_t j = 0; j + 1 < h.faces[1].size(); ++j) {
+          const double cx = 0.5 * (x(i) + x(i + 1)), cy = 0.5 * (y(j) + y(j + 1));
           if (cx >= x0 && cx <= x1 && cy >= y0 && cy <= y1 && outline.contains({cx, cy})) {
-            mass += std::stod(alpha[1]) * w * hgt;
+            mass += std::stod(alpha[1]) * (x(i + 1) - x(i)) * (y(j + 1) - y(j));
           }
         }
       }
@@ -299,7 +335,7 @@ double case_start_mass(const fs::path& dir, const std::string& powder_field, dou
   return mass * phase_density * depth;
 }
 
-TEST(StartMass, EveryPowderModelStartsWithTheDemsMassOnEveryShippedStudy) {
+TEST(StartMass, EveryPowderModelOfEveryShippedStudyStartsWithTheDemsMass) {
   // The DEM's mass: the particles it generates. 1 %: the issue's bound; the
   // planner fills to round-off, so any slip of a row or a box shows.
   const fs::path dir = fs::temp_directory_path() / "diefill-start-mass-test";
@@ -313,6 +349,8 @@ TEST(StartMass, EveryPowderModelStartsWithTheDemsMassOnEveryShippedStudy) {
     }
     for (const Model& m : models()) {
       if (m.name == "mixing") continue;  // a heavy gas, not the powder
+      // A study that names its models (hopper-discharge: the heavy fluid only) starts those.
+      if (std::find(s.cfd.models.begin(), s.cfd.models.end(), m.name) == s.cfd.models.end()) continue;
       fs::remove_all(dir);
       const CaseInfo info = write_case(s, m.name, dir, {1, dem::generated_solid_area(s)});
       const double depth = s.die.is_3d() ? s.die.depth : 1.0;
@@ -375,16 +413,36 @@ TEST(SnappyCase, ASlantedDieGetsTheSnappyRouteWithBlockMeshsPatchNames) {
 }
 
 TEST(SnappyCase, BackgroundCoversTheDieByACellAndLocationInMeshIsInside) {
-  // The background box is the bounding box and one cell more on every side
-  // (tapered-die: 0.2154 x 0.18 m, 22 x 18 cells of the 0.01 m asked, so
-  // 24 x 20); locationInMesh lies inside the die, a cell or more from its edges.
+  // The background box is the bounding box and one cell more on every side,
+  // its cell faces through every axis-parallel edge's coordinates; locationInMesh
+  // lies inside the die, a cell or more from its edges.
   const Study s = study("tapered-die");
   const SnappyMesh m = plan_snappy_mesh(s.die.outline, s.cfd.cell_size, 0.0);
-  EXPECT_EQ(m.nx, 24);
-  EXPECT_EQ(m.ny, 20);
   EXPECT_EQ(m.nz, 1);
-  EXPECT_NEAR(m.background.min.x(), 0.0023 - 0.2154 / 22, 1e-12);
-  EXPECT_NEAR(m.background.max.y(), 0.18 + 0.01, 1e-12);
+  const geometry::Box bounds = s.die.outline.bounding_box();
+  EXPECT_LT(m.background.min.x(), bounds.min.x());
+  EXPECT_GT(m.background.max.y(), bounds.max.y());
+  const auto on_a_face = [](const std::vector<double>& faces, double v) {
+    return std::any_of(faces.begin(), faces.end(), [&](double f) { return std::abs(f - v) < 1e-12; });
+  };
+  for (const geometry::Edge& e : s.die.outline.edges()) {
+    // A vertical edge's x, a horizontal one's y, and both ends of either, lie on cell faces.
+    if (e.a.x() == e.b.x()) {
+      EXPECT_TRUE(on_a_face(m.x_faces, e.a.x()) && on_a_face(m.y_faces, e.a.y()) && on_a_face(m.y_faces, e.b.y()))
+          << "edge " << e.index;
+    }
+    if (e.a.y() == e.b.y()) {
+      EXPECT_TRUE(on_a_face(m.y_faces, e.a.y()) && on_a_face(m.x_faces, e.a.x()) && on_a_face(m.x_faces, e.b.x()))
+          << "edge " << e.index;
+    }
+  }
+  // Cells of at most the size asked (each interval cut into whole cells of about it).
+  for (const auto* faces : {&m.x_faces, &m.y_faces}) {
+    for (std::size_t k = 0; k + 1 < faces->size(); ++k) {
+      EXPECT_LT((*faces)[k + 1] - (*faces)[k], 1.5 * s.cfd.cell_size) << k;
+      EXPECT_GT((*faces)[k + 1] - (*faces)[k], 0.0) << k;
+    }
+  }
   const geometry::Vec2 p(m.location_in_mesh.x(), m.location_in_mesh.y());
   EXPECT_TRUE(s.die.outline.contains(p));
   for (const geometry::Edge& e : s.die.outline.edges()) {
