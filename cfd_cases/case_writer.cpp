@@ -188,7 +188,15 @@ CaseInfo write_case(const Study& study, const std::string& model_name, const fs:
                   : fmt::format("# Slanted edges: blockMesh makes the background box, snappyHexMesh castellates it on\n"
                                 "# constant/triSurface/die.stl{}, createPatch names the patches.\n"
                                 "runApplication blockMesh\nrunApplication snappyHexMesh -overwrite\n{}"
-                                "runApplication createPatch -overwrite",
+                                "runApplication createPatch -overwrite\n"
+                                "# The cells snapping skewed on even numbers (Debian's v1912 reconstructs the velocity\n"
+                                "# wrongly in odd-numbered skewed cells): constant/cellMap is diefill's, written after\n"
+                                "# createPatch when diefill runs the case (docs/cfd-models.md, \"The mesh\").\n"
+                                "if [ -f constant/cellMap ]; then\n"
+                                "    runApplication renumberMesh -overwrite -dict system/renumberMeshDict\n"
+                                "else\n"
+                                "    echo \"No constant/cellMap (diefill cfd writes it): interFoam may diverge on this mesh.\" >&2\n"
+                                "fi",
                                 snappy->two_d ? ", extrudeMesh makes it one cell thick" : "",
                                 snappy->two_d ? "runApplication extrudeMesh\n" : "");
   v["solver_steps"] = options.processors > 1
@@ -215,6 +223,7 @@ CaseInfo write_case(const Study& study, const std::string& model_name, const fs:
     write_dictionary("snappyHexMeshDict", snappy_hex_mesh_dict(*snappy));
     if (snappy->two_d) write_dictionary("extrudeMeshDict", extrude_mesh_dict(*snappy));
     write_dictionary("createPatchDict", create_patch_dict(*snappy));
+    write_dictionary("renumberMeshDict", renumber_mesh_dict());
   }
   io::write_file_atomically(case_dir / kStudyFile, to_toml(study));
   io::write_file_atomically(case_dir / "case.foam", "");  // for VTK's and ParaView's OpenFOAM reader

@@ -17,6 +17,8 @@
 
 #include "cfd_cases/mesh_check.hpp"
 #include "cfd_cases/resources.hpp"
+#include "cfd_cases/snappy_mesh.hpp"
+#include "io/atomic_write.hpp"
 #include "io/duration_text.hpp"
 #include "io/stop_request.hpp"
 
@@ -377,14 +379,32 @@ RunSummary run_case(const CaseInfo& info, const RunOptions& options) {
     refuse_stop_request(info, command.front());
     summary.tools.push_back({log_name, run_tool(info.dir, command, log_name)});
   };
-  step({"blockMesh"}, "blockMesh");
-  // A die with slanted edges: blockMesh made the background box (snappy_mesh.hpp);
+  // A die with slanted edges: blockMesh makes the background box (snappy_mesh.hpp);
   // the case's files decide, as its Allrun does.
   const bool snapped = fs::exists(info.dir / "system" / "snappyHexMeshDict");
+  if (snapped && info.processors > 1) {
+    // decomposePar's slabs keep the cells' order but not the even numbers the
+    // skewed cells need (snappy_mesh.hpp): the run would diverge.
+    throw CfdRunError(fmt::format("the {} case in {} is a snapped mesh (a die with slanted edges), which runs serially "
+                                  "only: Debian's OpenFOAM v1912 needs its skewed cells on even numbers, which "
+                                  "decomposePar does not keep (docs/cfd-models.md, \"The mesh\"); run it without --np.",
+                                  info.model, info.dir.string()));
+  }
+  step({"blockMesh"}, "blockMesh");
   if (snapped) {
     step({"snappyHexMesh", "-overwrite"}, "snappyHexMesh");
     if (info.two_d) step({"extrudeMesh"}, "extrudeMesh");
     step({"createPatch", "-overwrite"}, "createPatch");
+    // The cells snapping skewed on even numbers: Debian's v1912 reconstructs the
+    // velocity wrongly in odd-numbered skewed cells (snappy_mesh.hpp).
+    CellOrder order;
+    try {
+      order = skewed_cells_on_even_numbers(info.dir / "constant" / "polyMesh");
+    } catch (const std::exception& e) {
+      throw CfdRunError(fmt::format("cannot order the snapped mesh's cells in {}: {}", info.dir.string(), e.what()));
+    }
+    io::write_file_atomically(info.dir / "constant" / "cellMap", cell_map_file(order));
+    step({"renumberMesh", "-overwrite", "-dict", "system/renumberMeshDict"}, "renumberMesh");
   }
   step({"checkMesh"}, "checkMesh");
   // checkMesh exits 0 even when a check fails: its summary line decides.

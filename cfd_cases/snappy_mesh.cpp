@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 namespace diefill::cfd {
@@ -197,14 +199,14 @@ std::string snappy_hex_mesh_dict(const SnappyMesh& mesh) {
   }
   const Eigen::Vector3d& p = mesh.location_in_mesh;
   return fmt::format(
-      "// Written by diefill: castellate the background box on the die's surface, no\n"
-      "// refinement (cells stay cfd.cell_size), no layers.\n\n"
+      "// Written by diefill: castellate the background box on the die's surface and snap\n"
+      "// onto it, no refinement (cells stay cfd.cell_size), no layers.\n\n"
       "castellatedMesh true;\n"
-      "// Not snapped: interFoam at rest diverges within 20 steps on every snapped mesh of a\n"
-      "// die tried (air alone, heavy fluid, even a rectangle whose cells snapping moved by\n"
-      "// 7%), and runs at round-off on the castellated one (docs/cfd-models.md, \"The mesh\").\n"
-      "// The cells kept are the background's whose centre lies inside the die.\n"
-      "snap            false;\naddLayers       false;\n\n"
+      "// Snapped: the points of the cells the surface cuts move onto it, so a slanted wall\n"
+      "// is a plane, not a staircase; diefill then numbers those cells even (renumberMesh,\n"
+      "// constant/cellMap), as Debian's v1912 reconstructs the velocity wrongly in odd-numbered\n"
+      "// skewed cells (docs/cfd-models.md, \"The mesh\").\n"
+      "snap            true;\naddLayers       false;\n\n"
       "geometry\n{{\n    die.stl\n    {{\n        type triSurfaceMesh;\n        name die;\n"
       "        // Each solid its own patch, named as blockMesh names the outline's edges.\n"
       "        regions\n        {{\n{0}        }}\n    }}\n}}\n\n"
@@ -215,8 +217,10 @@ std::string snappy_hex_mesh_dict(const SnappyMesh& mesh) {
       "    resolveFeatureAngle 30;\n    refinementRegions {{}}\n"
       "    // The background cell centre farthest from the outline's edges.\n"
       "    locationInMesh ({2} {3} {4});\n    allowFreeStandingZoneFaces true;\n}}\n\n"
-      "// The tutorials' settings, for `snap true`; implicit feature snapping keeps the corners.\n"
-      "snapControls\n{{\n    nSmoothPatch 3;\n    tolerance 2.0;\n    nSolveIter 30;\n    nRelaxIter 5;\n"
+      "// The tutorials' settings but for the smoothing: nSmoothPatch 0 and nSolveIter 0 move only\n"
+      "// the points the surface attracts, so the cells away from it stay orthogonal (at most half\n"
+      "// the cells may be skewed, for the even numbers); implicit feature snapping keeps the corners.\n"
+      "snapControls\n{{\n    nSmoothPatch 0;\n    tolerance 2.0;\n    nSolveIter 0;\n    nRelaxIter 5;\n"
       "    nFeatureSnapIter 10;\n    implicitFeatureSnap true;\n    explicitFeatureSnap false;\n"
       "    multiRegionFeatureSnap false;\n}}\n\n"
       "addLayersControls\n{{\n    relativeSizes true;\n    layers {{}}\n    expansionRatio 1.0;\n"
@@ -254,6 +258,153 @@ std::string create_patch_dict(const SnappyMesh& mesh) {
   return "// Written by diefill: the patches blockMesh's route gives, and no empty ones.\n\n"
          "pointSync false;\n\npatches\n(\n" +
          patches + ");\n";
+}
+
+std::string renumber_mesh_dict() {
+  return "// Written by diefill: the cell order of constant/cellMap, which diefill writes after\n"
+         "// createPatch: the cells snapping skewed on even numbers (snappy_mesh.hpp).\n\n"
+         "writeMaps       false;\nsortCoupledFaceCells false;\nmethod          manual;\n"
+         "manualCoeffs\n{\n    dataFile    \"cellMap\";\n}\n";
+}
+
+namespace {
+
+// The tokens of an ASCII OpenFOAM list file after its FoamFile header, with
+// comments dropped and parentheses as tokens of their own.
+std::vector<std::string> list_tokens(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw std::runtime_error(fmt::format("cannot read {}.", file.string()));
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  std::string text = buffer.str(), clean;
+  clean.reserve(text.size());
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text.compare(i, 2, "//") == 0) {
+      while (i < text.size() && text[i] != '\n') ++i;
+    } else if (text.compare(i, 2, "/*") == 0) {
+      const size_t end = text.find("*/", i + 2);
+      i = end == std::string::npos ? text.size() : end + 1;
+    } else if (text[i] == '(' || text[i] == ')') {
+      clean += ' ';
+      clean += text[i];
+      clean += ' ';
+    } else {
+      clean += text[i];
+    }
+  }
+  const size_t header = clean.find("FoamFile");
+  if (header == std::string::npos || clean.find('}', header) == std::string::npos) {
+    throw std::runtime_error(fmt::format("{} has no FoamFile header.", file.string()));
+  }
+  if (clean.find("binary", header) < clean.find('}', header)) {
+    throw std::runtime_error(fmt::format("{} is binary; the mesh must be written ascii.", file.string()));
+  }
+  std::istringstream rest(clean.substr(clean.find('}', header) + 1));
+  std::vector<std::string> tokens;
+  for (std::string t; rest >> t;) tokens.push_back(t);
+  return tokens;
+}
+
+struct TokenReader {
+  const std::vector<std::string>& tokens;
+  const std::filesystem::path& file;
+  size_t at = 0;
+  const std::string& next() {
+    if (at >= tokens.size()) throw std::runtime_error(fmt::format("{} ends early.", file.string()));
+    return tokens[at++];
+  }
+  void expect(const char* token) {
+    if (next() != token) throw std::runtime_error(fmt::format("{}: expected '{}'.", file.string(), token));
+  }
+  long count() { return std::stol(next()); }
+};
+
+}  // namespace
+
+CellOrder skewed_cells_on_even_numbers(const std::filesystem::path& poly_mesh) {
+  const auto points_tokens = list_tokens(poly_mesh / "points"), faces_tokens = list_tokens(poly_mesh / "faces"),
+             owner_tokens = list_tokens(poly_mesh / "owner"), neighbour_tokens = list_tokens(poly_mesh / "neighbour");
+  TokenReader pr{points_tokens, poly_mesh / "points"}, fr{faces_tokens, poly_mesh / "faces"},
+      orr{owner_tokens, poly_mesh / "owner"}, nr{neighbour_tokens, poly_mesh / "neighbour"};
+  std::vector<Eigen::Vector3d> points(static_cast<size_t>(pr.count()));
+  pr.expect("(");
+  for (auto& p : points) {
+    pr.expect("(");
+    for (int k = 0; k < 3; ++k) p[k] = std::stod(pr.next());
+    pr.expect(")");
+  }
+  std::vector<std::vector<long>> faces(static_cast<size_t>(fr.count()));
+  fr.expect("(");
+  for (auto& f : faces) {
+    f.resize(static_cast<size_t>(fr.count()));
+    fr.expect("(");
+    for (long& v : f) v = std::stol(fr.next());
+    fr.expect(")");
+  }
+  std::vector<long> owner(static_cast<size_t>(orr.count())), neighbour(static_cast<size_t>(nr.count()));
+  orr.expect("(");
+  for (long& c : owner) c = std::stol(orr.next());
+  nr.expect("(");
+  for (long& c : neighbour) c = std::stol(nr.next());
+  if (owner.size() != faces.size() || neighbour.size() > faces.size()) {
+    throw std::runtime_error(fmt::format("{}: owner, neighbour and faces do not match.", poly_mesh.string()));
+  }
+  long n_cells = 0;
+  for (long c : owner) n_cells = std::max(n_cells, c + 1);
+  // Each cell's sum over its faces of n n^T |Sf| (fvc::reconstruct's tensor),
+  // the face area vector as OpenFOAM sums it: triangles about the points' mean.
+  std::vector<Eigen::Matrix3d> tensor(static_cast<size_t>(n_cells), Eigen::Matrix3d::Zero());
+  for (size_t f = 0; f < faces.size(); ++f) {
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero(), area = Eigen::Vector3d::Zero();
+    for (long v : faces[f]) centre += points.at(static_cast<size_t>(v));
+    centre /= static_cast<double>(faces[f].size());
+    for (size_t k = 0; k < faces[f].size(); ++k) {
+      const Eigen::Vector3d& a = points.at(static_cast<size_t>(faces[f][k]));
+      const Eigen::Vector3d& b = points.at(static_cast<size_t>(faces[f][(k + 1) % faces[f].size()]));
+      const Eigen::Vector3d u = a - centre, w = b - centre;
+      area += 0.5 * Eigen::Vector3d(u.y() * w.z() - u.z() * w.y(), u.z() * w.x() - u.x() * w.z(), u.x() * w.y() - u.y() * w.x());
+    }
+    const double mag = area.norm();
+    if (!(mag > 0.0)) continue;
+    const Eigen::Matrix3d t = area * area.transpose() / mag;
+    tensor[static_cast<size_t>(owner[f])] += t;
+    if (f < neighbour.size()) tensor.at(static_cast<size_t>(neighbour[f])) += t;
+  }
+  std::vector<long> skewed, orthogonal;
+  for (long c = 0; c < n_cells; ++c) {
+    const Eigen::Matrix3d& t = tensor[static_cast<size_t>(c)];
+    const Eigen::Matrix3d off = t - Eigen::Matrix3d(t.diagonal().asDiagonal());
+    // Round-off aside (1e-9 of the tensor): a castellated cell's is exactly diagonal.
+    (off.norm() > 1e-9 * t.norm() ? skewed : orthogonal).push_back(c);
+  }
+  CellOrder order;
+  order.skewed = static_cast<long>(skewed.size());
+  if (order.skewed > (n_cells + 1) / 2) {
+    throw std::runtime_error(fmt::format(
+        "{} of the mesh's {} cells are skewed (snapped), more than the {} even numbers: make cfd.cell_size smaller, "
+        "so that fewer of the cells lie on the slanted walls.",
+        order.skewed, n_cells, (n_cells + 1) / 2));
+  }
+  size_t s = 0, o = 0;
+  for (long k = 0; k < n_cells; ++k) {
+    const bool even = k % 2 == 0;
+    if ((even && s < skewed.size()) || o == orthogonal.size()) {
+      order.new_to_old.push_back(skewed[s++]);
+    } else {
+      order.new_to_old.push_back(orthogonal[o++]);
+    }
+  }
+  return order;
+}
+
+std::string cell_map_file(const CellOrder& order) {
+  std::string out =
+      "FoamFile\n{\n    version     2.0;\n    format      ascii;\n    class       labelList;\n"
+      "    location    \"constant\";\n    object      cellMap;\n}\n"
+      "// Written by diefill: the old cell at each new number, the skewed cells on even numbers.\n\n";
+  out += fmt::format("{}\n(\n", order.new_to_old.size());
+  for (long c : order.new_to_old) out += fmt::format("{}\n", c);
+  return out + ")\n";
 }
 
 }  // namespace diefill::cfd

@@ -6,9 +6,13 @@
 // meshed exactly), the outline extruded through the thickness as an STL surface
 // with one solid per patch (walls, atmosphere, vent), castellated on it
 // without refinement or layers: the cells kept are the background's whose
-// centre lies inside the die, a staircase along a slanted wall. Not snapped:
-// interFoam at rest diverges on the snapped meshes (docs/cfd-models.md, "The
-// mesh"); snappy_hex_mesh_dict says so where it sets `snap false`. 2D: the one-cell slab's back
+// centre lies inside the die, then snapped: the points of the cells the
+// surface cuts move onto it (only theirs: no smoothing into the interior), so a
+// slanted wall is a plane again. Those skewed cells are then numbered even
+// (renumberMesh, skewed_cells_on_even_numbers): Debian's v1912 build returns
+// fvc::reconstruct wrong in every odd-numbered cell that is not orthogonal,
+// which made interFoam diverge on any snapped mesh (docs/cfd-models.md, "The
+// mesh"). 2D: the one-cell slab's back
 // patch is extruded again to one cell (extrudeMesh, as the tutorial
 // incompressible/pimpleFoam/RAS/wingMotion does) so that every cell is a prism
 // with planar front and back faces, and createPatch makes them `frontAndBack`
@@ -16,6 +20,7 @@
 // itself, so the die's front and back walls are exact planes.
 
 #include <Eigen/Core>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -54,5 +59,27 @@ std::string die_surface_stl(const geometry::Outline& outline, const SnappyMesh& 
 std::string snappy_hex_mesh_dict(const SnappyMesh& mesh);
 std::string extrude_mesh_dict(const SnappyMesh& mesh);
 std::string create_patch_dict(const SnappyMesh& mesh);
+
+// system/renumberMeshDict: renumberMesh's manual method, reading constant/cellMap.
+std::string renumber_mesh_dict();
+
+// The cell order that puts every skewed cell (one whose reconstruction tensor,
+// the sum over its faces of n n |Sf|, has off-diagonal components: a cell
+// snapping moved) on an even number and the orthogonal cells on the odd ones,
+// read from an ASCII polyMesh (points, faces, owner, neighbour). Debian's
+// OpenFOAM v1912 (1912.200626) computes fvc::reconstruct wrong in every
+// odd-numbered cell whose tensor is not diagonal (measured: potentialFoam's
+// uniform flow through a 5 deg parallelogram channel comes out 38 times too
+// fast in exactly the odd cells), and interFoam's and twoPhaseEulerFoam's
+// velocity is that reconstruction: the error grows 10 to 1000 times a step.
+struct CellOrder {
+  std::vector<long> new_to_old;  // renumberMesh's manual cellMap: the old cell at each new number
+  long skewed = 0;               // cells with a non-diagonal reconstruction tensor
+};
+// Throws std::runtime_error when the mesh cannot be read, or when more than
+// half its cells are skewed (no such order).
+CellOrder skewed_cells_on_even_numbers(const std::filesystem::path& poly_mesh);
+// constant/cellMap, the labelList renumberMesh's manual method reads.
+std::string cell_map_file(const CellOrder& order);
 
 }  // namespace diefill::cfd

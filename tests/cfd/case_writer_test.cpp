@@ -373,7 +373,7 @@ TEST(SnappyCase, ASlantedDieGetsTheSnappyRouteWithBlockMeshsPatchNames) {
   ASSERT_FALSE(s.die.outline.is_rectilinear());
   const CaseInfo info = write_case(s, "interfoam", dir / "tapered");
   for (const char* f : {"system/blockMeshDict", "constant/triSurface/die.stl", "system/snappyHexMeshDict",
-                        "system/extrudeMeshDict", "system/createPatchDict"}) {
+                        "system/extrudeMeshDict", "system/createPatchDict", "system/renumberMeshDict"}) {
     EXPECT_TRUE(fs::exists(info.dir / f)) << f;
   }
   EXPECT_TRUE(info.snapped);
@@ -393,19 +393,27 @@ TEST(SnappyCase, ASlantedDieGetsTheSnappyRouteWithBlockMeshsPatchNames) {
   EXPECT_NE(stl.find("solid atmosphere\n  facet normal 0 1 0"), std::string::npos) << stl.substr(stl.find("solid atmosphere"), 200);
   const std::string snappy = read(info.dir / "system/snappyHexMeshDict");
   for (const char* patch : {"walls { level (0 0); patchInfo { type wall; } }", "vent { level (0 0); patchInfo { type patch; } }",
-                            "atmosphere { level (0 0); patchInfo { type patch; } }", "addLayers       false;"}) {
+                            "atmosphere { level (0 0); patchInfo { type patch; } }", "snap            true;", "addLayers       false;",
+                            "nSmoothPatch 0;", "nSolveIter 0;"}) {
     EXPECT_NE(snappy.find(patch), std::string::npos) << patch;
   }
   EXPECT_NE(read(info.dir / "system/createPatchDict").find("name frontAndBack;"), std::string::npos);
   EXPECT_NE(read(info.dir / "system/createPatchDict").find("type empty;"), std::string::npos);
   const std::string allrun = read(info.dir / "Allrun");
   EXPECT_NE(allrun.find("runApplication blockMesh\nrunApplication snappyHexMesh -overwrite\nrunApplication extrudeMesh\n"
-                        "runApplication createPatch -overwrite\nrunApplication checkMesh"),
+                        "runApplication createPatch -overwrite\n"),
+            std::string::npos)
+      << allrun;
+  EXPECT_NE(allrun.find("    runApplication renumberMesh -overwrite -dict system/renumberMeshDict\nelse\n"), std::string::npos)
+      << allrun;
+  EXPECT_NE(read(info.dir / "system/renumberMeshDict").find("method          manual;"), std::string::npos);
+  EXPECT_NE(allrun.find("fi\nrunApplication checkMesh"),
             std::string::npos)
       << allrun;
   const CaseInfo box = write_case(study("ci-small"), "interfoam", dir / "rectilinear");
   EXPECT_FALSE(box.snapped);
-  for (const char* f : {"constant/triSurface", "system/snappyHexMeshDict", "system/extrudeMeshDict", "system/createPatchDict"}) {
+  for (const char* f : {"constant/triSurface", "system/snappyHexMeshDict", "system/extrudeMeshDict", "system/createPatchDict",
+                        "system/renumberMeshDict"}) {
     EXPECT_FALSE(fs::exists(box.dir / f)) << f;
   }
   EXPECT_NE(read(box.dir / "Allrun").find("\nrunApplication blockMesh\nrunApplication checkMesh\n"), std::string::npos);

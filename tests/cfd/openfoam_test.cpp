@@ -16,6 +16,7 @@
 #include "cfd_cases/field_file.hpp"
 #include "cfd_cases/powder_motion.hpp"
 #include "cfd_cases/runner.hpp"
+#include "cfd_cases/snappy_mesh.hpp"
 #include "cfd_test_support.hpp"
 
 namespace diefill::cfd {
@@ -120,6 +121,23 @@ TEST(OpenFoamMesh, ASlantedDieMeshesWithBlockMeshsPatchesAndPassesCheckMesh) {
   EXPECT_GE(std::stol(cells[1]), info.cells - 4);
   EXPECT_TRUE(std::regex_search(check, std::regex(R"(Overall domain bounding box \(\S+ \S+ 0\) \(\S+ \S+ 0.01\))")))
       << "not one cell (0 to 0.01 m) thick";
+  // Snapped: the cells on the slanted walls are skewed, fewer than half of them,
+  // and the order renumberMesh gets is a permutation that puts them on even
+  // numbers; after it, every skewed cell is even, so the order is the identity
+  // on the skewed cells' slots.
+  const CellOrder order = skewed_cells_on_even_numbers(dir / "constant" / "polyMesh");
+  const long n = std::stol(cells[1]);
+  EXPECT_GT(order.skewed, 10);
+  EXPECT_LE(order.skewed, n / 2);
+  ASSERT_EQ(static_cast<long>(order.new_to_old.size()), n);
+  std::vector<long> sorted = order.new_to_old;
+  std::sort(sorted.begin(), sorted.end());
+  for (long i = 0; i < n; ++i) ASSERT_EQ(sorted[static_cast<size_t>(i)], i);
+  std::ofstream(dir / "constant" / "cellMap") << cell_map_file(order);
+  run_tool(dir, {"renumberMesh", "-overwrite", "-dict", "system/renumberMeshDict"}, "renumberMesh");
+  const CellOrder again = skewed_cells_on_even_numbers(dir / "constant" / "polyMesh");
+  EXPECT_EQ(again.skewed, order.skewed);
+  for (long k = 0; k < order.skewed; ++k) EXPECT_EQ(again.new_to_old[static_cast<size_t>(2 * k)], 2 * k);
   fs::remove_all(dir);
 }
 
