@@ -197,8 +197,9 @@ CaseInfo write_case(const Study& study, const std::string& model_name, const fs:
                                 "else\n"
                                 "    echo \"No constant/cellMap (diefill cfd writes it): interFoam may diverge on this mesh.\" >&2\n"
                                 "fi",
-                                snappy->two_d ? ", extrudeMesh makes it one cell thick" : "",
-                                snappy->two_d ? "runApplication extrudeMesh\n" : "");
+                                snappy->two_d ? ", extrudeMesh makes it one cell thick"
+                                              : ", extrudeMesh extrudes it through the depth",
+                                "runApplication extrudeMesh\n");
   v["solver_steps"] = options.processors > 1
                           ? "runApplication decomposePar -force\n"
                             "# OpenMPI refuses to run as root unless told to; harmless otherwise.\n"
@@ -221,7 +222,7 @@ CaseInfo write_case(const Study& study, const std::string& model_name, const fs:
     fs::create_directories(case_dir / "constant" / "triSurface");
     io::write_file_atomically(case_dir / "constant" / "triSurface" / "die.stl", die_surface_stl(study.die.outline, *snappy));
     write_dictionary("snappyHexMeshDict", snappy_hex_mesh_dict(*snappy));
-    if (snappy->two_d) write_dictionary("extrudeMeshDict", extrude_mesh_dict(*snappy));
+    write_dictionary("extrudeMeshDict", extrude_mesh_dict(*snappy));
     write_dictionary("createPatchDict", create_patch_dict(*snappy));
     write_dictionary("renumberMeshDict", renumber_mesh_dict());
   }

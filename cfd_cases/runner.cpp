@@ -393,7 +393,7 @@ RunSummary run_case(const CaseInfo& info, const RunOptions& options) {
   step({"blockMesh"}, "blockMesh");
   if (snapped) {
     step({"snappyHexMesh", "-overwrite"}, "snappyHexMesh");
-    if (info.two_d) step({"extrudeMesh"}, "extrudeMesh");
+    step({"extrudeMesh"}, "extrudeMesh");
     step({"createPatch", "-overwrite"}, "createPatch");
     // The cells snapping skewed on even numbers: Debian's v1912 reconstructs the
     // velocity wrongly in odd-numbered skewed cells (snappy_mesh.hpp).

@@ -119,8 +119,7 @@ SnappyMesh plan_snappy_mesh(const geometry::Outline& outline, double cell_size, 
         nearest = std::min(nearest, distance_to_segment(centre, e.a, e.b));
       if (nearest > deepest) {
         deepest = nearest;
-        mesh.location_in_mesh = {centre.x(), centre.y(),
-                                 mesh.z_min + (mesh.nz / 2 + 0.5) * (mesh.z_max - mesh.z_min) / mesh.nz};
+        mesh.location_in_mesh = {centre.x(), centre.y(), mesh.z_min + 0.5 * mesh.slab_thickness()};
       }
     }
   }
@@ -135,12 +134,9 @@ SnappyMesh plan_snappy_mesh(const geometry::Outline& outline, double cell_size, 
 
 std::string background_block_mesh_dict(const SnappyMesh& mesh) {
   const geometry::Vec2 lo = mesh.background.min, hi = mesh.background.max;
-  // 2D: front and back are plain patches until extrudeMesh and createPatch
-  // make them frontAndBack (empty); 3D: they are the die's front and back walls.
-  const std::string front_back =
-      mesh.two_d ? "    front\n    {\n        type patch;\n        faces ((4 5 6 7));\n    }\n"
-                   "    back\n    {\n        type patch;\n        faces ((0 3 2 1));\n    }\n"
-                 : "    walls\n    {\n        type wall;\n        faces ((4 5 6 7) (0 3 2 1));\n    }\n";
+  // One cell thick in 2D and 3D: front and back are plain patches until
+  // extrudeMesh has made the cells through the thickness and createPatch
+  // makes them frontAndBack (empty, 2D) or part of the walls (3D).
   return fmt::format(
       "// Written by diefill: the background box of snappyHexMesh, the die's bounding box\n"
       "// and one cell around it, cells of about cfd.cell_size with faces through every\n"
@@ -148,20 +144,22 @@ std::string background_block_mesh_dict(const SnappyMesh& mesh) {
       "scale 1;\n\nvertices\n(\n"
       "    ({0} {1} {4})\n    ({2} {1} {4})\n    ({2} {3} {4})\n    ({0} {3} {4})\n"
       "    ({0} {1} {5})\n    ({2} {1} {5})\n    ({2} {3} {5})\n    ({0} {3} {5})\n"
-      ");\n\nblocks\n(\n    hex (0 1 2 3 4 5 6 7) ({6} {7} {8}) simpleGrading ({10} {11} 1)\n);\n\nedges\n(\n);\n\n"
+      ");\n\nblocks\n(\n    hex (0 1 2 3 4 5 6 7) ({6} {7} 1) simpleGrading ({8} {9} 1)\n);\n\nedges\n(\n);\n\n"
       "boundary\n(\n"
       "    // Outside the die: snappyHexMesh removes these cells, createPatch the empty patch.\n"
       "    background\n    {{\n        type patch;\n        faces ((0 4 7 3) (1 2 6 5) (0 1 5 4) (3 7 6 2));\n    }}\n"
-      "{9});\n\nmergePatchPairs\n(\n);\n",
-      lo.x(), lo.y(), hi.x(), hi.y(), mesh.z_min, mesh.z_max, mesh.nx, mesh.ny, mesh.nz, front_back,
+      "    front\n    {{\n        type patch;\n        faces ((4 5 6 7));\n    }}\n"
+      "    back\n    {{\n        type patch;\n        faces ((0 3 2 1));\n    }}\n"
+      ");\n\nmergePatchPairs\n(\n);\n",
+      lo.x(), lo.y(), hi.x(), hi.y(), mesh.z_min, mesh.z_min + mesh.slab_thickness(), mesh.nx, mesh.ny,
       sections(mesh.x_faces), sections(mesh.y_faces));
 }
 
 std::string die_surface_stl(const geometry::Outline& outline, const SnappyMesh& mesh) {
-  // One cell beyond the mesh's thickness on both sides: the surface cuts the
-  // slab in x-y only, and the front and back come from the background box.
-  const double dz = (mesh.z_max - mesh.z_min) / mesh.nz;
-  const double z0 = mesh.z_min - dz, z1 = mesh.z_max + dz;
+  // One slab beyond the snapped slab on both sides: the surface cuts it in
+  // x-y only, and the front and back come from the background box.
+  const double dz = mesh.slab_thickness();
+  const double z0 = mesh.z_min - dz, z1 = mesh.z_min + 2.0 * dz;
   std::string out;
   for (geometry::EdgeKind kind : mesh.surface_kinds) {
     const char* name = patch_name(kind);
@@ -240,21 +238,27 @@ std::string snappy_hex_mesh_dict(const SnappyMesh& mesh) {
 
 std::string extrude_mesh_dict(const SnappyMesh& mesh) {
   return fmt::format(
-      "// Written by diefill: the snapped slab's back patch extruded to one cell, so every\n"
-      "// cell is a prism with planar front and back faces (a 2D mesh).\n\n"
+      "// Written by diefill: the snapped slab's back patch extruded through the thickness,\n"
+      "// so every cell is a prism with planar front and back faces and the slanted walls\n"
+      "// are planes through it ({} cell{}).\n\n"
       "constructFrom   patch;\nsourceCase      \"$FOAM_CASE\";\nsourcePatches   (back);\nexposedPatchName front;\n"
       "// back's normal points to -z; flipped, the cells grow towards +z, from z = {} to {}.\n"
-      "flipNormals     true;\nextrudeModel    linearNormal;\nnLayers         1;\nexpansionRatio  1.0;\n"
+      "flipNormals     true;\nextrudeModel    linearNormal;\nnLayers         {};\nexpansionRatio  1.0;\n"
       "linearNormalCoeffs\n{{\n    thickness   {};\n}}\nmergeFaces      false;\nmergeTol        0;\n",
-      mesh.z_min, mesh.z_max, mesh.z_max - mesh.z_min);
+      mesh.nz, mesh.nz == 1 ? "" : "s", mesh.z_min, mesh.z_max, mesh.nz, mesh.z_max - mesh.z_min);
 }
 
 std::string create_patch_dict(const SnappyMesh& mesh) {
-  // Also drops the patches left without faces (the background's).
+  // 2D: front and back become frontAndBack (empty); 3D: they are the die's
+  // front and back walls, moved into the walls patch (createPatch adds the
+  // faces of the patches named to an existing patch of the same name). Also
+  // drops the patches left without faces (the background's).
   const std::string patches = mesh.two_d ? "    {\n        name frontAndBack;\n        patchInfo\n        {\n"
                                            "            type empty;\n        }\n        constructFrom patches;\n"
                                            "        patches (front back);\n    }\n"
-                                         : "";
+                                         : "    {\n        name walls;\n        patchInfo\n        {\n"
+                                           "            type wall;\n        }\n        constructFrom patches;\n"
+                                           "        patches (front back);\n    }\n";
   return "// Written by diefill: the patches blockMesh's route gives, and no empty ones.\n\n"
          "pointSync false;\n\npatches\n(\n" +
          patches + ");\n";

@@ -12,12 +12,14 @@
 // (renumberMesh, skewed_cells_on_even_numbers): Debian's v1912 build returns
 // fvc::reconstruct wrong in every odd-numbered cell that is not orthogonal,
 // which made interFoam diverge on any snapped mesh (docs/cfd-models.md, "The
-// mesh"). 2D: the one-cell slab's back
-// patch is extruded again to one cell (extrudeMesh, as the tutorial
-// incompressible/pimpleFoam/RAS/wingMotion does) so that every cell is a prism
-// with planar front and back faces, and createPatch makes them `frontAndBack`
-// (`empty`). 3D: the background's front and back faces are the `walls` patch
-// itself, so the die's front and back walls are exact planes.
+// mesh"). The background and the snapped mesh are one cell thick; its back
+// patch is then extruded through the thickness (extrudeMesh, as the tutorial
+// incompressible/pimpleFoam/RAS/wingMotion does), to one cell in 2D, to the
+// depth's cells in 3D, so that every cell is a prism with planar front and back
+// faces and a slanted wall is one plane through the depth (snapping a 3D
+// background moved points in z and off the floor: non-orthogonality 65 deg).
+// createPatch makes front and back `frontAndBack` (`empty`) in 2D, part of
+// `walls` in 3D.
 
 #include <Eigen/Core>
 #include <filesystem>
@@ -31,7 +33,8 @@ namespace diefill::cfd {
 
 struct SnappyMesh {
   geometry::Box background;         // x-y extent of the background box
-  int nx = 1, ny = 1, nz = 1;       // background cells
+  int nx = 1, ny = 1;               // background cells (the background is one cell thick)
+  int nz = 1;                       // cells through the thickness, made by extrudeMesh: 1 in 2D
   // The background's cell faces along x and y (nx + 1, ny + 1 of them): through
   // every axis-parallel edge's coordinates, cells of about the cell size.
   std::vector<double> x_faces, y_faces;
@@ -44,6 +47,8 @@ struct SnappyMesh {
   // is on the die's side), so the start fill and the cell count are exact.
   BlockMesh cells_inside;
 
+  // The background and the snapped slab: one of the nz cells through the thickness.
+  double slab_thickness() const { return (z_max - z_min) / nz; }
 };
 
 // `cell_size` > 0. In 2D (depth 0) the mesh is one cell of cell_size thick.
@@ -54,7 +59,7 @@ std::string background_block_mesh_dict(const SnappyMesh& mesh);
 // constant/triSurface/die.stl: the outline's edges extruded one cell beyond
 // the thickness on both sides, one ASCII solid per patch, normals outward.
 std::string die_surface_stl(const geometry::Outline& outline, const SnappyMesh& mesh);
-// system/snappyHexMeshDict, system/extrudeMeshDict (2D only) and
+// system/snappyHexMeshDict, system/extrudeMeshDict and
 // system/createPatchDict (without the FoamFile header's banner).
 std::string snappy_hex_mesh_dict(const SnappyMesh& mesh);
 std::string extrude_mesh_dict(const SnappyMesh& mesh);

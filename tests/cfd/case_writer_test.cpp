@@ -410,6 +410,22 @@ TEST(SnappyCase, ASlantedDieGetsTheSnappyRouteWithBlockMeshsPatchNames) {
   EXPECT_NE(allrun.find("fi\nrunApplication checkMesh"),
             std::string::npos)
       << allrun;
+  // 3D: the same one-cell slab snapped, then extruded to the depth's cells,
+  // its front and back moved into the walls patch.
+  Study deep = s;
+  deep.die.depth = 0.03;
+  const CaseInfo info_3d = write_case(deep, "interfoam", dir / "tapered-3d");
+  EXPECT_EQ(info_3d.cells, 3 * info.cells);
+  const std::string background_3d = read(info_3d.dir / "system/blockMeshDict");
+  EXPECT_NE(background_3d.find(" 0.01)\n"), std::string::npos) << "the background is not one cell (0.01 m) thick";
+  EXPECT_EQ(background_3d.find(" 0.03)\n"), std::string::npos) << background_3d;
+  const std::string extrude = read(info_3d.dir / "system/extrudeMeshDict");
+  EXPECT_NE(extrude.find("nLayers         3;"), std::string::npos) << extrude;
+  EXPECT_NE(extrude.find("thickness   0.03;"), std::string::npos) << extrude;
+  const std::string patches_3d = read(info_3d.dir / "system/createPatchDict");
+  EXPECT_NE(patches_3d.find("name walls;"), std::string::npos) << patches_3d;
+  EXPECT_NE(patches_3d.find("patches (front back);"), std::string::npos) << patches_3d;
+  EXPECT_EQ(patches_3d.find("type empty;"), std::string::npos) << patches_3d;
   const CaseInfo box = write_case(study("ci-small"), "interfoam", dir / "rectilinear");
   EXPECT_FALSE(box.snapped);
   for (const char* f : {"constant/triSurface", "system/snappyHexMeshDict", "system/extrudeMeshDict", "system/createPatchDict",

@@ -206,17 +206,14 @@ TEST(OpenFoamPhysics, HeavyFluidAtRestHasHydrostaticPressure) {
   fs::remove_all(dir);
 }
 
-TEST(OpenFoamPhysics, HeavyFluidAtRestInATaperedDieHasHydrostaticPressure) {
-  // hydrostatic.toml's box with slanted side walls (hydrostatic-tapered.toml,
-  // meshed by snappyHexMesh): in each heavy-fluid cell more than a cell from
-  // the slanted walls, p less the top row's p is the weight of the columns
-  // above it, rho_powder g (H - y) + rho_air g (y_top - H), within 2 % (the
-  // issue's tolerance for a slanted die). The interface lies on a background
-  // cell face (y = 0.10), so the blockMesh box's 1e-4 is what to expect here too.
-  REQUIRE_OPENFOAM();
-  const Study s = load_study(kSource / "tests/cfd/hydrostatic-tapered.toml");
-  ASSERT_FALSE(s.die.outline.is_rectilinear());
-  const fs::path dir = fs::temp_directory_path() / "diefill-hydrostatic-tapered";
+// The hydrostatic check of a tapered die (hydrostatic-tapered.toml, meshed by
+// snappyHexMesh): in each heavy-fluid cell more than a cell from the slanted
+// walls, p less the top row's p is the weight of the columns above it,
+// rho_powder g (H - y) + rho_air g (y_top - H), within 2 % (the issue's
+// tolerance for a slanted die). The interface lies on a background cell face
+// (y = 0.10), so the blockMesh box's 1e-4 is what to expect here too. Returns
+// the cells checked.
+int expect_tapered_hydrostatic(const Study& s, const fs::path& dir, const char* label) {
   const auto [info, run] = run_interfoam(s, dir);
   EXPECT_NE(read(dir / "log.checkMesh").find("Mesh OK."), std::string::npos);
   const auto centres = read_vector_field(dir / "0" / "C");
@@ -251,12 +248,58 @@ TEST(OpenFoamPhysics, HeavyFluidAtRestInATaperedDieHasHydrostaticPressure) {
     if (error > worst) worst = error, worst_at = c;
     ++checked;
   }
-  RecordProperty("hydrostatic_tapered_max_relative_error", std::to_string(worst));
-  std::printf("hydrostatic, tapered die: %d heavy-fluid cells a cell or more from the slanted walls, max relative error "
+  std::printf("hydrostatic, %s: %d heavy-fluid cells a cell or more from the slanted walls, max relative error "
               "%.3g at (%.4g, %.4g) m\n",
-              checked, worst, worst_at.x(), worst_at.y());
-  EXPECT_GT(checked, 20);  // 10 rows of 4 or more such cells
-  EXPECT_LT(worst, 0.02);
+              label, checked, worst, worst_at.x(), worst_at.y());
+  EXPECT_LT(worst, 0.02) << label;
+  ::testing::Test::RecordProperty(std::string("hydrostatic_max_relative_error_") + label, std::to_string(worst));
+  return checked;
+}
+
+TEST(OpenFoamPhysics, HeavyFluidAtRestInATaperedDieHasHydrostaticPressure) {
+  REQUIRE_OPENFOAM();
+  const Study s = load_study(kSource / "tests/cfd/hydrostatic-tapered.toml");
+  ASSERT_FALSE(s.die.outline.is_rectilinear());
+  const fs::path dir = fs::temp_directory_path() / "diefill-hydrostatic-tapered";
+  EXPECT_GT(expect_tapered_hydrostatic(s, dir, "tapered"), 20);  // 10 rows of 4 or more such cells
+  fs::remove_all(dir);
+}
+
+TEST(OpenFoamPhysics, HeavyFluidAtRestInA3DTaperedDieHasHydrostaticPressure) {
+  // The same die extruded to 0.02 m between front and back walls: the 2D
+  // mesh's back patch extruded to two cells (extrudeMesh), front and back in
+  // the walls patch. The mesh is the 2D one twice over: a slanted wall is one
+  // plane through the depth, z spans exactly [0, depth], and the hydrostatic
+  // pressure holds to the same 2 % in twice the cells.
+  REQUIRE_OPENFOAM();
+  Study s = load_study(kSource / "tests/cfd/hydrostatic-tapered.toml");
+  s.die.depth = 0.02;
+  const fs::path dir = fs::temp_directory_path() / "diefill-hydrostatic-tapered-3d";
+  EXPECT_GT(expect_tapered_hydrostatic(s, dir, "tapered_3d"), 40);  // the 2D case's cells, two deep
+  const std::string check = read(dir / "log.checkMesh");
+  EXPECT_TRUE(std::regex_search(check, std::regex(R"(Overall domain bounding box \(\S+ \S+ 0\) \(\S+ \S+ 0.02\))")))
+      << "not exactly z in [0, 0.02]: " << check;
+  EXPECT_TRUE(std::regex_search(check, std::regex(R"(Mesh has 3 geometric \(non-empty/wedge\) directions)")));
+  EXPECT_EQ(mesh_patches(dir), (std::map<std::string, std::string>{{"walls", "wall"}, {"atmosphere", "patch"}}));
+  // Every cell's front and back faces lie on z = 0, 0.01 or 0.02: no point
+  // moved through the thickness.
+  const std::string points = read(dir / "constant" / "polyMesh" / "points");
+  const std::regex point(R"(\((\S+) (\S+) (\S+)\))");
+  int off_plane = 0, n_points = 0;
+  for (std::sregex_iterator it(points.begin(), points.end(), point), end; it != end; ++it, ++n_points) {
+    const double z = std::stod((*it)[3]);
+    if (std::min({std::abs(z), std::abs(z - 0.01), std::abs(z - 0.02)}) > 1e-9) ++off_plane;
+  }
+  EXPECT_GT(n_points, 100);
+  EXPECT_EQ(off_plane, 0);
+  const CaseInfo info = read_case_info(dir);
+  const std::vector<double> v = read_scalar_field(dir / "0" / "V");
+  double volume = 0.0;
+  for (double x : v) volume += x;
+  // The snapped slanted walls are planes on the outline: the cells fill the
+  // die's volume (castellation drops no cell here; checked in 2D to 1e-3).
+  EXPECT_NEAR(volume, s.die.outline.area() * 0.02, 1e-3 * s.die.outline.area() * 0.02);
+  EXPECT_EQ(static_cast<long>(v.size()), info.cells);
   fs::remove_all(dir);
 }
 
