@@ -3,6 +3,7 @@ add_library(diefill_compare
   dem_frame.cpp
   openfoam_case.cpp
   cell_mapping.cpp
+  cfd_mass.cpp
   grid_fields.cpp
   metrics.cpp
   writers.cpp

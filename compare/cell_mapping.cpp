@@ -5,34 +5,12 @@
 #include <limits>
 #include <stdexcept>
 
+#include "geometry/polygon_clip.hpp"
+
 namespace diefill::compare {
 
 double clipped_area(const std::vector<geometry::Vec2>& polygon, const geometry::Box& box) {
-  std::vector<geometry::Vec2> ring = polygon, next;
-  // Clip by each side of the box in turn: keep what lies on the box's side of
-  // the line `coordinate(axis) = bound` (`below`: coordinate <= bound).
-  auto clip = [&](int axis, double bound, bool below) {
-    next.clear();
-    auto inside = [&](const geometry::Vec2& p) { return below ? p[axis] <= bound : p[axis] >= bound; };
-    for (size_t k = 0; k < ring.size(); ++k) {
-      const geometry::Vec2& a = ring[k];
-      const geometry::Vec2& b = ring[(k + 1) % ring.size()];
-      if (inside(a)) next.push_back(a);
-      if (inside(a) != inside(b)) next.push_back(a + (b - a) * ((bound - a[axis]) / (b[axis] - a[axis])));
-    }
-    ring.swap(next);
-  };
-  clip(0, box.min.x(), false);
-  clip(0, box.max.x(), true);
-  clip(1, box.min.y(), false);
-  clip(1, box.max.y(), true);
-  double twice = 0.0;
-  for (size_t k = 0; k < ring.size(); ++k) {
-    const geometry::Vec2& a = ring[k];
-    const geometry::Vec2& b = ring[(k + 1) % ring.size()];
-    twice += a.x() * b.y() - b.x() * a.y();
-  }
-  return 0.5 * std::abs(twice);
+  return geometry::area_in_box(polygon, box);
 }
 
 CellMapping::CellMapping(const std::vector<geometry::Box>& cells, const geometry::UniformGrid& g,

@@ -2,11 +2,13 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 
 #include "compare/cell_mapping.hpp"
+#include "compare/cfd_mass.hpp"
 #include "dem/coarse_grain.hpp"
 
 namespace diefill::compare {
@@ -71,6 +73,7 @@ std::string powder_velocity_field(const CfdResult& cfd, const CfdPhases& phases)
 
 std::vector<std::pair<std::string, const std::vector<double>*>> GridFields::scalar_fields() const {
   return {{"inside_fraction", &inside},
+          {"cfd_covered", &cfd_covered},
           {"cfd_alpha", &cfd_alpha},
           {"cfd_density", &cfd_density},
           {"cfd_p", &cfd_p},
@@ -108,6 +111,11 @@ GridFields build_grid_fields(const Study& study, const DemFrame& dem, const CfdR
 
   // CFD: one mapping for every field.
   const CellMapping mapping(cfd.cells, f.grid, cfd.depth_share, cfd.sections);
+  f.cfd_covered.assign(cells, nan);
+  for (size_t c = 0; c < cells; ++c) {
+    if (f.inside[c] > 0.0) f.cfd_covered[c] = std::min(1.0, mapping.covered_area()[c] / (f.inside[c] * f.grid.cell_area()));
+  }
+  for (double a : cfd_cell_areas(cfd)) f.cfd_meshed_area += a;
   f.cfd_alpha = mapping.apply(require(cfd, phases.powder_field));
   std::vector<double> mixture(cfd.cells.size());
   const auto& alpha = require(cfd, phases.powder_field);

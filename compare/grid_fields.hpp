@@ -56,6 +56,11 @@ struct GridFields {
   std::vector<double> inside;  // share of each cell inside the die
 
   // CFD
+  // Share of each cell's die area that CFD cells cover (1 but where a snapped
+  // mesh leaves a corner of the die uncovered or a staircase cuts it; NaN
+  // outside the die). A cell no CFD cell covers holds NaN in every CFD field.
+  std::vector<double> cfd_covered;
+  double cfd_meshed_area = 0.0;              // the CFD cells' x-y area (cfd_cell_areas), m^2
   std::vector<double> cfd_alpha;             // powder volume fraction
   std::vector<double> cfd_density;           // mixture density, kg/m^3
   std::vector<double> cfd_p, cfd_p_rgh;      // Pa, as the solver wrote them

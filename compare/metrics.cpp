@@ -37,6 +37,10 @@ double cell_area_in(const GridFields& f, int i, int j, const geometry::Box& b) {
   return geometry::overlap_area(f.grid.cell(i, j), b) * f.inside[static_cast<size_t>(f.grid.index(i, j))];
 }
 
+// Whether any CFD cell covers grid cell c (the CFD fields hold NaN where none
+// does); fields built without the coverage count as covered.
+bool covered_by_cfd(const GridFields& f, size_t c) { return f.cfd_covered.empty() || f.cfd_covered[c] > 0.0; }
+
 }  // namespace
 
 double student_t_975(int dof) {
@@ -253,16 +257,31 @@ Metrics compute_metrics(const Study& s, const GridFields& f, const DemFrame& dem
   Metrics m;
   const auto& grid = f.grid;
 
-  // Per region: fill and density by each method.
+  // The mesh against the die.
+  {
+    double die = 0.0, covered = 0.0;
+    for (size_t c = 0; c < f.inside.size(); ++c) {
+      if (!(f.inside[c] > 0.0)) continue;
+      die += f.inside[c] * grid.cell_area();
+      covered += f.inside[c] * grid.cell_area() * (f.cfd_covered.empty() ? 1.0 : f.cfd_covered[c]);
+    }
+    m.mesh = {s.die.outline.area(), f.cfd_meshed_area, die > 0.0 ? covered / die : 0.0};
+  }
+
+  // Per region: fill and density by each method, over the die area the CFD covers.
   for (const Region& region : s.die.regions) {
     RegionMetrics r{region.name, {}, {}};
     Accumulator dem_density, cfd_density;
-    double area = 0.0, dem_filled = 0.0, cfd_filled = 0.0;
+    double area = 0.0, uncovered = 0.0, dem_filled = 0.0, cfd_filled = 0.0;
     for (int j = 0; j < grid.ny; ++j) {
       for (int i = 0; i < grid.nx; ++i) {
         const double a = cell_area_in(f, i, j, region.box);
         if (a <= 0.0) continue;
         const size_t c = static_cast<size_t>(grid.index(i, j));
+        if (!covered_by_cfd(f, c)) {
+          uncovered += a;
+          continue;
+        }
         area += a;
         dem_density.add(f.dem_bulk_density[c], a);
         if (dem_present(f.dem_solid_fraction[c], s)) dem_filled += a;
@@ -270,6 +289,7 @@ Metrics compute_metrics(const Study& s, const GridFields& f, const DemFrame& dem
         if (std::isfinite(f.cfd_alpha[c]) && cfd_present(f.cfd_alpha[c], phases)) cfd_filled += a;
       }
     }
+    r.covered_share = area + uncovered > 0.0 ? area / (area + uncovered) : 0.0;
     r.dem = {area > 0 ? dem_filled / area : 0.0, dem_density.mean(), dem_density.std()};
     r.cfd = {area > 0 ? cfd_filled / area : 0.0, cfd_density.mean(), cfd_density.std()};
     m.regions.push_back(r);
@@ -308,7 +328,8 @@ Metrics compute_metrics(const Study& s, const GridFields& f, const DemFrame& dem
         if (std::isfinite(f.cfd_alpha[c]) && cfd_present(f.cfd_alpha[c], phases)) cfd_top[static_cast<size_t>(i)] = j;
       }
     }
-    double area = 0.0, dem_empty = 0.0, cfd_empty = 0.0, both = 0.0, either = 0.0, dem_cavity = 0.0, cfd_cavity = 0.0;
+    double area = 0.0, uncovered = 0.0, dem_empty = 0.0, cfd_empty = 0.0, both = 0.0, either = 0.0, dem_cavity = 0.0,
+           cfd_cavity = 0.0;
     for (int j = 0; j < grid.ny; ++j) {
       for (int i = 0; i < grid.nx; ++i) {
         // A die without regions is one cavity.
@@ -316,6 +337,10 @@ Metrics compute_metrics(const Study& s, const GridFields& f, const DemFrame& dem
         for (const Region* r : die_regions) a += cell_area_in(f, i, j, r->box);
         if (a <= 0.0) continue;
         const size_t c = static_cast<size_t>(grid.index(i, j));
+        if (!covered_by_cfd(f, c)) {
+          uncovered += a;
+          continue;
+        }
         const bool in_dem = dem_present(f.dem_solid_fraction[c], s);
         const bool in_cfd = std::isfinite(f.cfd_alpha[c]) && cfd_present(f.cfd_alpha[c], phases);
         area += a;
@@ -333,6 +358,7 @@ Metrics compute_metrics(const Study& s, const GridFields& f, const DemFrame& dem
     m.fill_shape.dem_cavity_share = area > 0 ? dem_cavity / area : 0.0;
     m.fill_shape.cfd_cavity_share = area > 0 ? cfd_cavity / area : 0.0;
     m.fill_shape.cell_share = area > 0 ? grid.cell_area() / area : 0.0;
+    m.fill_shape.uncovered_share = area + uncovered > 0 ? uncovered / (area + uncovered) : 0.0;
   }
 
   // The density where both have powder, cell by cell.

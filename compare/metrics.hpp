@@ -21,9 +21,12 @@ struct MethodStats {
   double density_std = 0.0;
 };
 
+// Both methods over the region's die area that CFD cells cover (the whole of
+// it on a blockMesh die; a snapped mesh can leave a corner uncovered).
 struct RegionMetrics {
   std::string name;
   MethodStats dem, cfd;
+  double covered_share = 1.0;  // of the region's die area, the part compared
 };
 
 // Janssen's law for a slot of width W between two walls (2D): d sigma / dz =
@@ -55,6 +58,9 @@ struct FillShape {
   // holds powder higher up (an empty cell under powder, not an unfilled top).
   double dem_cavity_share = 0.0, cfd_cavity_share = 0.0;
   double cell_share = 0.0;  // one grid cell's area over the die regions' area
+  // Of the die regions' area, the part no CFD cell covers: left out of every
+  // share above for both methods (not counted as empty for the CFD).
+  double uncovered_share = 0.0;
   // Pearson correlation and RMS difference of the two density fields over the
   // whole die, empty cells included: dominated by the shape, not the density.
   double density_correlation = 0.0, density_rms_difference = 0.0;
@@ -112,7 +118,17 @@ struct ReplicateSpread {
   std::vector<double> mean, std;           // per name; std the sample one (n - 1), NaN under 2 runs
 };
 
+// The CFD mesh against the die: a blockMesh die is meshed exactly; a snapped
+// one approximates its slanted walls and can pinch off a corner cell.
+struct MeshCoverage {
+  double die_area = 0.0;     // the outline's, m^2
+  double meshed_area = 0.0;  // the CFD cells' x-y area, m^2
+  double covered_share = 0.0;  // of the die's area, the part CFD cells cover
+  double area_error() const { return die_area > 0.0 ? meshed_area / die_area - 1.0 : 0.0; }
+};
+
 struct Metrics {
+  MeshCoverage mesh;
   std::vector<RegionMetrics> regions;
   FillShape fill_shape;
   PackedDensity packed_density;

@@ -7,6 +7,7 @@
 
 #include "cfd_cases/case_writer.hpp"
 #include "cfd_cases/models.hpp"
+#include "compare/cfd_mass.hpp"
 #include "compare/replicates.hpp"
 #include "compare/series.hpp"
 #include "compare/writers.hpp"
@@ -29,10 +30,10 @@ CfdPhases phases_of(const Study& study, const std::string& model_name) {
   return phases;
 }
 
-// 2D: kg per metre of thickness (disks of unit thickness); 3D: kg.
-double start_mass(const DemFrame& first) {
+// The frame's particles' mass. 2D: kg per metre of thickness (disks of unit thickness); 3D: kg.
+double frame_mass(const DemFrame& frame) {
   double mass = 0.0;
-  for (double m : first.dimension == 3 ? first.particles_3d.mass : first.particles.mass) mass += m;
+  for (double m : frame.dimension == 3 ? frame.particles_3d.mass : frame.particles.mass) mass += m;
   return mass;
 }
 
@@ -95,9 +96,27 @@ CompareSummary run_compare(const Study& study, CompareOptions o) {
     seeds.push_back(replicate.seed);
   }
   summary.metrics.dem_replicates = replicate_spread(seeds, runs);
-  Provenance provenance{study.name, study.text, o.model,   dem.path,  cfd.case_dir,
-                        dem.time,   cfd.time,   dem_state, cfd_state, start_mass(read_dem_frame(o.dem_dir, 0.0)),
-                        info ? info->start_mass : 0.0, dem.mass_departed, to_toml(study)};
+  Provenance provenance;
+  provenance.study_name = study.name;
+  provenance.study_text = study.text;
+  provenance.model = o.model;
+  provenance.dem_frame = dem.path;
+  provenance.cfd_case = cfd.case_dir;
+  provenance.dem_time = dem.time;
+  provenance.cfd_time = cfd.time;
+  provenance.dem_rest = dem_state;
+  provenance.cfd_rest = cfd_state;
+  provenance.dem_start_mass = frame_mass(read_dem_frame(o.dem_dir, 0.0));
+  provenance.dem_mass = frame_mass(dem);
+  provenance.dem_mass_departed = dem.mass_departed;
+  if (info && info->start_mass > 0.0) {
+    // The mesh's own powder: at time 0 (after setFields) and at the compared time.
+    const double depth = study.die.is_3d() ? study.die.depth : 1.0;
+    provenance.cfd_planned_start_mass = info->start_mass;
+    provenance.cfd_start_mass = cfd_powder_mass(read_openfoam_case(o.cfd_case, 0.0), phases, depth);
+    provenance.cfd_mass = cfd_powder_mass(cfd, phases, depth);
+  }
+  provenance.study_resolved = to_toml(study);
   // Held while the comparison is written: two compares into one folder would mix. Taken
   // only now, so a comparison refused above leaves no folder behind.
   const io::OutputFolder folder(o.out_dir, io::this_command(), [](const std::filesystem::path& dir) {

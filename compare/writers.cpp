@@ -47,6 +47,7 @@ nlohmann::json fill_shape(const FillShape& f) {
           {"dem_cavity_share", number(f.dem_cavity_share)},
           {"cfd_cavity_share", number(f.cfd_cavity_share)},
           {"cell_share", number(f.cell_share)},
+          {"uncovered_share", number(f.uncovered_share)},
           {"density_correlation", number(f.density_correlation)},
           {"density_rms_difference", number(f.density_rms_difference)}};
 }
@@ -135,7 +136,11 @@ void write_vti(const std::filesystem::path& path, const GridFields& f) {
 
 nlohmann::json metrics_json(const Metrics& m, const Provenance& p, const GridFields& f) {
   nlohmann::json regions = nlohmann::json::object();
-  for (const auto& r : m.regions) regions[r.name] = {{"dem", stats(r.dem)}, {"cfd", stats(r.cfd)}};
+  for (const auto& r : m.regions) {
+    regions[r.name] = {{"dem", stats(r.dem)}, {"cfd", stats(r.cfd)}, {"covered_share", number(r.covered_share)}};
+  }
+  const auto mass_or_na = [](double v) { return v > 0.0 || v == 0.0 ? number(v) : nlohmann::json("n/a"); };
+  const bool cfd_powder = p.cfd_start_mass > 0.0;
   nlohmann::json fluctuations = nlohmann::json::array();
   for (const auto& row : m.dem_fluctuations) {
     fluctuations.push_back({{"length", row.length}, {"cells", row.cells}, {"mean", number(row.mean)}, {"cv", number(row.cv)}});
@@ -146,8 +151,17 @@ nlohmann::json metrics_json(const Metrics& m, const Provenance& p, const GridFie
                       {"cfd_case", p.cfd_case.string()}, {"cfd_time", p.cfd_time}}},
           {"rest", {{"dem", rest(p.dem_rest)}, {"cfd", rest(p.cfd_rest)}}},
           {"start_mass", {{"dem", number(p.dem_start_mass)},
-                          {"cfd", p.cfd_start_mass > 0.0 ? number(p.cfd_start_mass) : nlohmann::json("n/a")}}},
+                          {"cfd", cfd_powder ? number(p.cfd_start_mass) : nlohmann::json("n/a")}}},
           {"dem_mass_departed", number(p.dem_mass_departed)},
+          {"mass", {{"dem", {{"start", number(p.dem_start_mass)}, {"in_die", number(p.dem_mass)},
+                             {"departed", number(p.dem_mass_departed)}}},
+                    {"cfd", cfd_powder ? nlohmann::json{{"start", number(p.cfd_start_mass)},
+                                                        {"start_planned", mass_or_na(p.cfd_planned_start_mass)},
+                                                        {"in_die", number(p.cfd_mass)},
+                                                        {"left", number(p.cfd_start_mass - p.cfd_mass)}}
+                                       : nlohmann::json("n/a")}}},
+          {"mesh", {{"die_area", number(m.mesh.die_area)}, {"meshed_area", number(m.mesh.meshed_area)},
+                    {"area_error", number(m.mesh.area_error())}, {"covered_share", number(m.mesh.covered_share)}}},
           {"grid", {{"nx", f.grid.nx}, {"ny", f.grid.ny}, {"spacing", f.grid.spacing},
                     {"origin", {f.grid.origin.x(), f.grid.origin.y()}}}},
           {"regions", regions},

@@ -18,10 +18,16 @@ struct Provenance {
   double dem_time = 0.0, cfd_time = 0.0;
   MethodRest dem_rest, cfd_rest;
   // The powder each run started with (2D: kg per metre of thickness; 3D: kg):
-  // the DEM's first frame, the CFD case's start column (0: not the powder).
-  double dem_start_mass = 0.0, cfd_start_mass = 0.0;
+  // the DEM's first frame; the CFD mesh's cells at time 0 (alpha x density x
+  // volume: cfd_mass.hpp), 0 where the case is not the powder's (the heavy
+  // gas) or not DieFill's; and the start fill as the case was planned
+  // (diefill-case.json: the cells counted, which castellation may thin).
+  double dem_start_mass = 0.0, cfd_start_mass = 0.0, cfd_planned_start_mass = 0.0;
   // The DEM's powder that had left through open edges by the compared frame.
   double dem_mass_departed = 0.0;
+  // The powder in the die at the compared times: the DEM frame's particles,
+  // the CFD mesh's cells (start less this is what left through open patches).
+  double dem_mass = 0.0, cfd_mass = 0.0;
   // The study as resolved (to_toml): the outline's corners even where the
   // study file reads them from a drawing, for the plots.
   std::string study_resolved;

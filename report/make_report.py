@@ -106,6 +106,8 @@ def compared_state(m):
     """Each method's compared time, how its run ended, whether it was at rest, its rms speed, and the
     powder mass each started with: the comparison is of the same powder in the same state, or says not."""
     inputs, rest, mass = m.get("inputs", {}), m.get("rest", {}), m.get("start_mass", {})
+    in_die = {method: (block.get("in_die") if isinstance(block, dict) else None)
+              for method, block in (m.get("mass") or {}).items()}
     rows = []
     for method, label, time_key in (("dem", "DEM", "dem_time"), ("cfd", f"CFD {m.get('model', '')}", "cfd_time")):
         r = rest.get(method, {})
@@ -116,11 +118,25 @@ def compared_state(m):
             state, ended = "not recorded", "not recorded"
         threshold = f" (rest below {fmt(r.get('threshold'))})" if r.get("threshold") else ""
         rows.append((html.escape(label), fmt(inputs.get(time_key)), ended, state,
-                     f"{fmt(r.get('rms_speed'))}{threshold}", fmt(mass.get(method))))
+                     f"{fmt(r.get('rms_speed'))}{threshold}", fmt(mass.get(method)), fmt(in_die.get(method))))
     departed = m.get("dem_mass_departed") or 0
     note = (f"<p>By the compared time {fmt(departed)} of the DEM's powder had left through the die's open edges "
             "(removed from the run); the DEM's fields are of what stayed.</p>") if departed else ""
-    return table(rows, ["method", "compared at (s)", "run ended", "state", "rms speed (m/s)", "start mass"]) + note
+    cfd_mass = (m.get("mass") or {}).get("cfd")
+    if isinstance(cfd_mass, dict) and cfd_mass.get("start") and cfd_mass.get("left") is not None:
+        left = cfd_mass["left"] / cfd_mass["start"]
+        if abs(left) >= 1e-3:
+            note += (f"<p>The CFD mesh holds {fmt(100 * left)} % less powder at the compared time than at its start "
+                     "(left through its open patches, or lost by the solver).</p>")
+    mesh = m.get("mesh") or {}
+    if mesh.get("area_error") is not None and (abs(mesh["area_error"]) >= 1e-3 or (mesh.get("covered_share") or 1) < 0.999):
+        uncovered = (m.get("fill_shape") or {}).get("uncovered_share") or 0
+        note += (f"<p>The CFD mesh (snapped to slanted walls) holds {fmt(mesh.get('meshed_area'))} m&sup2; of the die's "
+                 f"{fmt(mesh.get('die_area'))} m&sup2; ({fmt(100 * mesh['area_error'])} %) and covers "
+                 f"{fmt(100 * (mesh.get('covered_share') or 0))} % of it; the die area no cell covers "
+                 f"({fmt(100 * uncovered)} % of the regions compared) is left out of the fill shares of both methods.</p>")
+    return table(rows, ["method", "compared at (s)", "run ended", "state", "rms speed (m/s)", "start mass",
+                        "mass in the die"]) + note
 
 
 def verdict_table(items):
@@ -355,7 +371,7 @@ def main():
                          fmt(r["dem"]["density_mean"], 4), fmt(r["dem"]["density_std"]),
                          fmt(r["cfd"]["density_mean"], 4), fmt(r["cfd"]["density_std"])))
         sections += [f"<h3>Metrics against {html.escape(model)}</h3>",
-                     "<p>What was compared (start mass: kg per metre of thickness in 2D, kg in 3D):</p>",
+                     "<p>What was compared (masses: kg per metre of thickness in 2D, kg in 3D; the CFD's measured on its mesh):</p>",
                      compared_state(m),
                      table(rows, ["region", "fill DEM", "fill CFD", "density DEM mean", "DEM std", "density CFD mean",
                                   "CFD std"]),

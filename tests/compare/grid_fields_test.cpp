@@ -17,6 +17,7 @@
 
 #include "compare/dem_frame.hpp"
 #include "compare/grid_fields.hpp"
+#include "compare/cfd_mass.hpp"
 #include "compare/metrics.hpp"
 #include "compare/writers.hpp"
 #include "geometry/study_file.hpp"
@@ -335,6 +336,64 @@ TEST(CompareGridFields, FillShapeApartFromThePackedDensity) {
   EXPECT_NEAR(m.packed_density.bias_error, std::sqrt(sum2 / 21) / std::sqrt(20.0), 1e-9);
   // The CFD's one packed layer has no interior (every cell touches the floor or the empty rows).
   EXPECT_FALSE(m.density_variation.not_available.empty());
+}
+
+
+TEST(CompareGridFields, DieAreaNoCfdCellCoversIsLeftOutNotCountedEmpty) {
+  // The particles and the CFD's powder fill the die, but the mesh lacks two of
+  // its 50 cells (as castellation pinches off a snapped die's corner cells):
+  // those are uncovered, not empty. The mesh holds 48/50 of the die's area, a
+  // region over the bottom-left 2 x 2 cells (the die region the fill's shape
+  // is measured on) has 3 of its 4 covered, and the fill's shape is compared
+  // on those 3: nothing empty, full overlap.
+  const HexDie die;
+  Study study = die.study;
+  study.die.regions.push_back({"corner", {{0.0, 0.0}, {0.04, 0.04}}});
+  CfdResult cfd = uniform_cfd(die.grid, study);
+  ASSERT_EQ(cfd.cells.size(), 50u);
+  const geometry::Box missing_a = die.grid.cell(0, 0), missing_b = die.grid.cell(9, 4);
+  std::vector<geometry::Box> kept;
+  for (const geometry::Box& b : cfd.cells) {
+    if (!(b == missing_a) && !(b == missing_b)) kept.push_back(b);
+  }
+  cfd.cells = kept;
+  cfd.scalars["alpha.powder"].assign(kept.size(), 1.0);
+  cfd.scalars["p"].assign(kept.size(), 0.0);
+  const CfdPhases phases{"alpha.powder", 6474.0, 1.2, 1.0, std::nullopt};
+  const GridFields f = build_grid_fields(study, die.frame, cfd, phases);
+  EXPECT_EQ(f.cfd_covered[static_cast<size_t>(die.grid.index(0, 0))], 0.0);
+  EXPECT_TRUE(std::isnan(f.cfd_alpha[static_cast<size_t>(die.grid.index(0, 0))]));
+  EXPECT_EQ(f.cfd_covered[static_cast<size_t>(die.grid.index(1, 0))], 1.0);
+  const Metrics m = compute_metrics(study, f, die.frame, phases);
+  EXPECT_NEAR(m.mesh.die_area, 0.02, 1e-15);
+  EXPECT_NEAR(m.mesh.meshed_area, 48 * 4e-4, 1e-15);
+  EXPECT_NEAR(m.mesh.area_error(), -2.0 / 50, 1e-12);
+  EXPECT_NEAR(m.mesh.covered_share, 48.0 / 50, 1e-12);
+  EXPECT_NEAR(m.fill_shape.uncovered_share, 0.25, 1e-12);
+  EXPECT_NEAR(m.fill_shape.cfd_empty_share, 0.0, 1e-12);  // was 1/4 when uncovered counted as empty
+  EXPECT_NEAR(m.fill_shape.overlap, 1.0, 1e-12);
+  ASSERT_EQ(m.regions.size(), 1u);
+  EXPECT_NEAR(m.regions[0].covered_share, 0.75, 1e-12);
+  EXPECT_NEAR(m.regions[0].cfd.fill_fraction, 1.0, 1e-12);
+  // The powder the mesh holds: 48 cells of 4e-4 m^2 at 6474 kg/m^3, per metre of thickness.
+  EXPECT_NEAR(cfd_powder_mass(cfd, phases, 1.0), 48 * 4e-4 * 6474.0, 1e-9);
+}
+
+TEST(CompareGridFields, CellAreasAreTheirCrossSectionsTimesTheirDepthShare) {
+  // A box cell and a cell cut at a slant (a right triangle of legs 0.02 m)
+  // from a 3D case, each half the depth: areas 2e-4 and 1e-4.
+  CfdResult cfd;
+  cfd.cells = {{{0.0, 0.0}, {0.02, 0.02}}, {{0.02, 0.0}, {0.04, 0.02}}};
+  cfd.sections = {{}, {{0.02, 0.0}, {0.04, 0.0}, {0.02, 0.02}}};
+  cfd.depth_share = {0.5, 0.5};
+  const std::vector<double> areas = cfd_cell_areas(cfd);
+  ASSERT_EQ(areas.size(), 2u);
+  EXPECT_NEAR(areas[0], 2e-4, 1e-18);
+  EXPECT_NEAR(areas[1], 1e-4, 1e-18);
+  cfd.scalars["alpha.particles"] = {0.5, 0.6};
+  const CfdPhases phases{"alpha.particles", 7800.0, 1.2, 0.6, std::nullopt};
+  // x a depth of 0.05 m: kg.
+  EXPECT_NEAR(cfd_powder_mass(cfd, phases, 0.05), (0.5 * 2e-4 + 0.6 * 1e-4) * 7800.0 * 0.05, 1e-12);
 }
 
 }  // namespace

@@ -105,6 +105,22 @@ for model in models:
         failures.append(f"{model}: starts with {cfd_mass:.4g} kg/m of powder, the DEM with {dem_mass:.4g}")
     if abs(metrics["start_mass"]["cfd"] / metrics["start_mass"]["dem"] - 1) > 0.01:
         failures.append(f"{model}: metrics.json start_mass {metrics['start_mass']} differ")
+    # The CFD's masses are its mesh's: at time 0 and at the compared time, alpha x V read
+    # here from the case's own files (to 1e-6: the fields' printed digits), and on this
+    # blockMesh die the plan's start mass too; the mesh covers the die exactly (to 1e-6:
+    # VTK's reader gives the points in single precision).
+    mass = metrics["mass"]["cfd"]
+    compared = format(metrics["inputs"]["cfd_time"], "g")
+    cfd_mass_now = sum(a * v for a, v in zip(foam_field(case / compared / info["powder_field"]), volume)) \
+        / info["thickness"] * info["powder_density"]
+    for key, expected in (("start", cfd_mass), ("start_planned", cfd_mass), ("in_die", cfd_mass_now)):
+        if abs(mass[key] / expected - 1) > 1e-6:
+            failures.append(f"{model}: mass.cfd.{key} {mass[key]} against {expected} from the case's fields")
+    if abs(mass["start"] - mass["in_die"] - mass["left"]) > 1e-12 * mass["start"]:
+        failures.append(f"{model}: mass.cfd {mass}: start - in_die is not left")
+    mesh = metrics["mesh"]
+    if abs(mesh["area_error"]) > 1e-6 or abs(mesh["covered_share"] - 1) > 1e-6 or metrics["fill_shape"]["uncovered_share"] != 0:
+        failures.append(f"{model}: a blockMesh die not covered exactly: mesh {mesh}, fill_shape {metrics['fill_shape']}")
     # Same state: each method says how its run ended and whether it was compared at rest.
     for method in ("dem", "cfd"):
         rest = metrics["rest"][method]
