@@ -7,6 +7,7 @@ study hold. Every number in the text comes from the results.
     report/make_report.py out/STUDY
 """
 import html
+import re
 import sys
 import tomllib
 from pathlib import Path
@@ -68,11 +69,19 @@ def parameters(study, study_dir):
         ("CFD end time", f"{c['end_time']:g} s"),
     ]
     # What the CFD cases stand for (2D, a 2D slice of a periodic 3D die, or 3D with its walls), as written.
-    cases = [load_json(case / "diefill-case.json") or {} for case in sorted((study_dir / "cfd").glob("*"))]
-    geometries = sorted({f"{info['geometry']}, {info.get('cells', '?')} cells" for info in cases if "geometry" in info})
+    cases = [(load_json(case / "diefill-case.json") or {}, case) for case in sorted((study_dir / "cfd").glob("*"))]
+    geometries = sorted({f"{info['geometry']}, {meshed_cells(case, info)} cells" for info, case in cases if "geometry" in info})
     if geometries:
         rows.insert(1, ("CFD geometry", "; ".join(geometries)))
     return table([(html.escape(k), v) for k, v in rows], ["parameter", "value"])
+
+
+def meshed_cells(case, info):
+    """The cells the mesh has (checkMesh's count; a snapped mesh can have fewer than the
+    cells the case was planned with), else the planned count."""
+    log = case / "log.checkMesh"
+    found = re.search(r"^\s*cells:\s+(\d+)", log.read_text(errors="replace"), re.M) if log.exists() else None
+    return found.group(1) if found else info.get("cells", "?")
 
 
 def continuum_constants(study_dir):
