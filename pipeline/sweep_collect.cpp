@@ -32,12 +32,15 @@ std::string number_text(const Json& v) {
   return fmt::format("{}", v.get<double>());
 }
 
-// Numeric leaves of nested objects as prefix.a.b (arrays are left out: profiles, series).
-void flatten(MetricRow& row, const std::string& prefix, const Json& j) {
+// Numeric leaves of nested objects as prefix.a.b (arrays are left out: profiles,
+// series), and with `booleans` the true/false leaves as `true` and `false`.
+void flatten(MetricRow& row, const std::string& prefix, const Json& j, bool booleans = false) {
   if (j.is_object()) {
-    for (const auto& [k, v] : j.items()) flatten(row, prefix + "." + k, v);
+    for (const auto& [k, v] : j.items()) flatten(row, prefix + "." + k, v, booleans);
   } else if (j.is_number()) {
     add(row, prefix, number_text(j));
+  } else if (booleans && j.is_boolean()) {
+    add(row, prefix, j.get<bool>() ? "true" : "false");
   }
 }
 
@@ -69,8 +72,8 @@ void dem_metrics(MetricRow& row, const fs::path& dem) {
       if (v.is_number()) add(row, "dem." + k, number_text(v));
     }
     if (summary.contains("end_reason")) add(row, "dem.end_reason", summary.value("end_reason", ""));
-    // A discharge's outlet width, steady rate and bulk density (docs/discharge.md).
-    if (summary.contains("discharge")) flatten(row, "dem.discharge", summary["discharge"]);
+    // A discharge's outlet width, steady rate, bulk density, steady and clogged (docs/discharge.md).
+    if (summary.contains("discharge")) flatten(row, "dem.discharge", summary["discharge"], true);
   }
   for (const auto& r : read_csv(dem / "regions.csv")) {
     const auto name = r.find("region");

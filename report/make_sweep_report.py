@@ -16,7 +16,7 @@ from report_lib import figure, fmt, load_json, table, write_page
 # Metric columns shown in the table (when present), besides fill_ratio and the plotted metric;
 # sweep.csv has every column.
 SHOWN = ("dem.fill_metrics.solid_fraction", "dem.fill_metrics.particles", "dem.solid_fraction_mean", "dem.time",
-         "dem.end_reason")
+         "dem.end_reason", "dem.discharge.rate_standard_error", "dem.discharge.steady", "dem.discharge.clogged")
 
 
 def number(text):
@@ -27,21 +27,45 @@ def number(text):
 
 
 def beverloo_section(fits):
-    rows = []
+    rows, details = [], []
     for f in fits:
         series = ", ".join(f"{k} = {v}" for k, v in (f.get("series") or {}).items()) or "all points"
         if "C" in f and "reason" not in f:
             ci = lambda q: (f" [{fmt(f[q + '_ci95'][0], 3)}, {fmt(f[q + '_ci95'][1], 3)}]"  # noqa: E731
                             if q + "_ci95" in f else "")
             rows.append((html.escape(series), fmt(f["C"], 4) + ci("C"), fmt(f["k"], 4) + ci("k"), fmt(f.get("rms")),
-                         fmt(f.get("points")), ""))
+                         fmt(f.get("chi2_per_dof")), fmt(f.get("points")), fmt(f.get("runs")), ""))
         else:
-            rows.append((html.escape(series), "n/a", "n/a", "", fmt(f.get("points")), html.escape(f.get("reason", ""))))
+            rows.append((html.escape(series), "n/a", "n/a", "", "", fmt(f.get("points")), fmt(f.get("runs")),
+                         html.escape(f.get("reason", ""))))
+        widths = f.get("widths") or []
+        if widths:
+            details += [f"<h3>{html.escape(series)}: the points fitted, one a width</h3>",
+                        table([(fmt(w["width"] * 1e3, 4), fmt(w["n"]), fmt(w["rate"], 4), fmt(w.get("spread")),
+                                fmt(w.get("between_standard_error")), fmt(w.get("within_standard_error")),
+                                fmt(w.get("standard_error")), html.escape(", ".join(map(str, w.get("points") or []))))
+                               for w in widths],
+                              ["D (mm)", "runs n", "mean W (kg/s/m)", "spread (sd)", "between-run se", "within-run se",
+                               "se used", "points"])]
+            excess = f.get("replicate_excess") or {}
+            if excess.get("excess_dof"):
+                details.append(f"<p>Run-to-run spread beyond the within-run errors: "
+                               f"{fmt(100 * excess['excess_relative_sd'], 3)} % of the rate ({excess['excess_dof']} "
+                               "degrees of freedom, pooled over the widths).</p>")
+        notes = [f"left out {html.escape(str(e['point']))}: {html.escape(e['reason'])}"
+                 for e in f.get("excluded") or []]
+        notes += [f"warning, {html.escape(str(w['point']))}: {html.escape(w['warning'])}"
+                  for w in f.get("warnings") or []]
+        if notes:
+            details.append("<ul>" + "".join(f"<li>{n}</li>" for n in notes) + "</ul>")
     return ["<h2>Beverloo's law</h2>",
             "<p>W = C rho_b sqrt(g) (D - k d)^(3/2) fitted to the steady discharge rates against the outlet width "
-            "(weighted least squares, 95 % intervals from the fit's covariance; scripts/beverloo_fit.py, "
-            "docs/discharge.md).</p>",
-            table(rows, ["series", "C [95 %]", "k [95 %]", "rms (kg/s/m)", "points", "no fit because"])]
+            "(weighted least squares, 95 % intervals from the fit's covariance; the runs of one width, other seeds, "
+            "pooled into their mean with the error of the mean; clogged runs left out, runs whose window shows a "
+            "trend named; scripts/beverloo_fit.py, docs/discharge.md).</p>",
+            table(rows, ["series", "C [95 %]", "k [95 %]", "rms (kg/s/m)", "chi2/dof", "widths", "runs",
+                         "no fit because"]),
+            *details]
 
 
 def fit_section(plot):

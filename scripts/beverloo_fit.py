@@ -13,7 +13,13 @@ intervals are +- z standard errors from the covariance at the optimum
 scatter does) (J the Jacobian of the model): with the rates' errors,
 max(1, chi^2 / (n - 2)) (J^T S^-1 J)^-1, S = diag(sigma^2) (the errors set the
 scale, widened where the points scatter more than they say: Birge's rule);
-without, s^2 (J^T J)^-1, s^2 the residual over n - 2."""
+without, s^2 (J^T J)^-1, s^2 the residual over n - 2.
+
+fit_runs fits a sweep's runs: several seeds a width are pooled into one point a
+width (pool_replicates: the mean rate, its error from the runs' within-run
+errors and the run-to-run excess over them, pooled over the widths), clogged
+runs and runs without a rate are left out (`excluded`), and runs whose window
+is not steady are kept and named (`warnings`)."""
 import math
 
 import numpy as np
@@ -124,3 +130,113 @@ def fit_beverloo(widths, rates, rho_b, g, d, sigma=None, k_min=-3.0):
                    "covariance": cov.tolist(), "t975": t,
                    "correlation": float(cov[0, 1] / (se[0] * se[1])) if se[0] > 0 and se[1] > 0 else float("nan")})
     return result
+
+
+def pool_replicates(widths, rates, sigma, rho_b, g, d):
+    """Groups runs by outlet width (equal widths: the same open edges) into one
+    point a width: its mean rate, rho_b, g and d, and the mean's standard error
+
+        se^2 = (mean_i sigma_i^2 + tau^2 mean_W^2) / n,
+
+    sigma_i each run's within-run error (the LS slope's, docs/discharge.md) and
+    tau^2 the run-to-run variance beyond them, relative to the rate, pooled over
+    every width with n >= 2: sum_j (n_j - 1) (s_j^2 - mean_i sigma_ij^2) / W_j^2
+    over sum_j (n_j - 1), s_j the runs' standard deviation (0 where negative).
+    The between-run standard error s_j / sqrt(n_j) alone rests on n_j - 1 degrees
+    of freedom (1 or 2 with 2 or 3 seeds): a chance small spread gives a point a
+    weight it does not deserve (and the larger of it and the within-run error
+    still leaves the intervals too narrow where runs differ by more than their
+    flow's noise); pooled over the widths the excess has sum_j (n_j - 1). With
+    one run a width, tau = 0 and se = sigma: the unpooled fit. Without within-run
+    errors (sigma None), tau^2 is the pooled relative variance and se^2 =
+    tau^2 W^2 / n (no errors at all where no width has two runs).
+
+    Returns (table, tau): per width, in order of width, a dict with width, n,
+    rate (the mean), rates, spread (their standard deviation, None for n = 1),
+    between_standard_error (spread / sqrt(n)), within_standard_error
+    (sqrt(sum sigma_i^2) / n), standard_error (se above; None without any
+    error), rho_b, g and d (means) and `index` (the runs' positions)."""
+    D, W = np.asarray(widths, dtype=float), np.asarray(rates, dtype=float)
+    s = None if sigma is None else np.asarray(sigma, dtype=float)
+    rho_b, g, d = (np.broadcast_to(np.asarray(a, dtype=float), D.shape) for a in (rho_b, g, d))
+    table = []
+    for width in np.unique(D):
+        i = np.flatnonzero(D == width)
+        n = len(i)
+        row = {"width": float(width), "n": int(n), "rate": float(W[i].mean()), "rates": W[i].tolist(),
+               "spread": float(W[i].std(ddof=1)) if n >= 2 else None,
+               "rho_b": float(rho_b[i].mean()), "g": float(g[i].mean()), "d": float(d[i].mean()),
+               "index": i.tolist()}
+        row["between_standard_error"] = row["spread"] / math.sqrt(n) if n >= 2 else None
+        row["within_variance"] = float(np.mean(s[i] ** 2)) if s is not None else None
+        row["within_standard_error"] = (math.sqrt(row["within_variance"] * n) / n
+                                        if row["within_variance"] is not None else None)
+        table.append(row)
+    replicated = [r for r in table if r["n"] >= 2]
+    dof = sum(r["n"] - 1 for r in replicated)
+    tau2 = 0.0
+    if dof > 0:
+        excess = sum((r["n"] - 1) * (r["spread"] ** 2 - (r["within_variance"] or 0.0)) / r["rate"] ** 2
+                     for r in replicated)
+        tau2 = max(0.0, excess / dof)
+    for r in table:
+        within = r.pop("within_variance")
+        if within is None and dof == 0:
+            r["standard_error"] = None
+        else:
+            r["standard_error"] = math.sqrt(((within or 0.0) + tau2 * r["rate"] ** 2) / r["n"])
+    return table, {"excess_relative_sd": math.sqrt(tau2), "excess_dof": int(dof)}
+
+
+def _flag(value):
+    """A sweep.csv true/false (or 1/0) cell: True, False or None (absent)."""
+    text = str(value).strip().lower() if value is not None else ""
+    return {"true": True, "1": True, "false": False, "0": False}.get(text)
+
+
+def fit_runs(runs):
+    """Beverloo's law fitted to a sweep's runs, replicates pooled (pool_replicates).
+    `runs`: dicts with width, rate, rate_standard_error, bulk_density, gravity,
+    mean_diameter (numbers or None) and optionally point, clogged, steady,
+    trend_relative_change, trend_p, quiet_time, particles_above_opening. A
+    clogged run (clogged true) or one without a width or rate is left out and
+    listed in `excluded` (point, width, reason); a run whose window is not
+    steady (steady false) is kept and listed in `warnings`. Returns
+    fit_beverloo's dict with `widths` (the pooled table), `replicate_excess` and
+    those two lists."""
+    excluded, warnings, kept = [], [], []
+    for r in runs:
+        name, width = r.get("point"), r.get("width")
+        if _flag(r.get("clogged")):
+            quiet, above = r.get("quiet_time"), r.get("particles_above_opening")
+            detail = (f": no departure in its last {quiet:.3g} s, {above:.0f} particles over the opening"
+                      if quiet is not None and above is not None else "")
+            excluded.append({"point": name, "width": width, "reason": "clogged" + detail})
+        elif width is None or r.get("rate") is None:
+            excluded.append({"point": name, "width": width, "reason": "no steady rate"})
+        else:
+            kept.append(r)
+            if _flag(r.get("steady")) is False:
+                change, p = r.get("trend_relative_change"), r.get("trend_p")
+                what = (f"the rate changed by {100 * change:+.0f} % across its window (p = {p:.2g})"
+                        if change is not None and p is not None else "a trend in its window")
+                warnings.append({"point": name, "width": width, "warning": "not steady: " + what})
+    def column(name):
+        return np.array([np.nan if r.get(name) is None else r[name] for r in kept], dtype=float)
+    sigma = column("rate_standard_error")
+    if len(kept) == 0:
+        return {"reason": "no run with a rate to fit", "points": 0, "runs": 0, "widths": [], "excluded": excluded,
+                "warnings": warnings}
+    if not np.all(np.isfinite(sigma) & (sigma > 0)):
+        sigma = None
+    table, excess = pool_replicates(column("width"), column("rate"), sigma, column("bulk_density"),
+                                    column("gravity"), column("mean_diameter"))
+    for row in table:
+        row["points"] = [kept[i].get("point") for i in row.pop("index")]
+    get = lambda name: np.array([np.nan if row[name] is None else row[name] for row in table])  # noqa: E731
+    errors = get("standard_error")
+    fit = fit_beverloo(get("width"), get("rate"), get("rho_b"), get("g"), get("d"),
+                       sigma=errors if np.all(np.isfinite(errors)) else None)
+    fit.update({"runs": len(kept), "widths": table, "replicate_excess": excess, "excluded": excluded,
+                "warnings": warnings})
+    return fit

@@ -3,7 +3,8 @@
 the other keys, with the fill-ratio law delta = (v_c / v)^n fitted above the
 critical speed v_c (delta = 1 below it) when the key is a speed and the metric
 a fill ratio, and Beverloo's law W = C rho_b sqrt(g) (D - k d)^(3/2) against
-the outlet width when the metric is a discharge rate (beverloo_fit.py).
+the outlet width when the metric is a discharge rate (beverloo_fit.py), the
+runs of each width (several seeds: a sweep over dem.seed) pooled into one point.
 plot_sweep.py out/sweeps/STUDY/sweep.csv -o DIR [--metric M] [--x KEY]
 [--fit auto|yes|no] [--fit-json FILE]
 
@@ -18,11 +19,14 @@ import math
 import sys
 from pathlib import Path
 
-from beverloo_fit import beverloo, fit_beverloo
+from beverloo_fit import beverloo, fit_runs
 from plotlib import np, plt, save
 
 RATE, WIDTH = "dem.discharge.rate", "dem.discharge.width"
 DEFAULT_METRICS = ("fill_ratio", RATE, "dem.solid_fraction_mean")
+# Swept keys whose values are replicates of one point (other seeds): a discharge
+# fit pools them rather than drawing a line for each.
+REPLICATE_KEYS = ("dem.seed",)
 
 
 def number(text):
@@ -144,7 +148,12 @@ def main():
     # One line per combination of the other swept keys.
     others = [k for k in swept if k != x_key]
     if metric == RATE and WIDTH in columns and args.fit != "no":
-        return discharge_plot(args, done, rows, x_key, others)
+        # The width's key is the first swept key that is not a seed; seeds are pooled.
+        if not args.x:
+            x_key = next((k for k in swept if k not in REPLICATE_KEYS), x_key)
+        return discharge_plot(args, done, rows, x_key,
+                              [k for k in swept if k != x_key and k not in REPLICATE_KEYS],
+                              [k for k in swept if k in REPLICATE_KEYS])
     fit_wanted = args.fit == "yes" or (args.fit == "auto" and is_speed(x_key) and "fill_ratio" in metric)
     series = {}
     for r in done:
@@ -202,47 +211,80 @@ def main():
         Path(args.fit_json).write_text(json.dumps(record, indent=2) + "\n")
 
 
-def discharge_plot(args, done, rows, x_key, others):
+def discharge_plot(args, done, rows, x_key, others, replicate_keys=()):
     """The discharge rate against the outlet width (summary.json's discharge block,
-    whatever key set the width), with error bars, and Beverloo's law fitted to each line."""
-    def column(r, name):
-        return number(r.get(f"dem.discharge.{name}"))
+    whatever key set the width), each run and each width's mean with its error,
+    and Beverloo's law fitted to each line (beverloo_fit.fit_runs: the seeds of a
+    width pooled, clogged runs left out, runs not steady named)."""
+    numbers = ("width", "rate", "rate_standard_error", "bulk_density", "gravity", "mean_diameter",
+               "trend_relative_change", "trend_p", "quiet_time", "particles_above_opening")
     series = {}
     for r in done:
-        point = {name: column(r, name) for name in ("width", "rate", "rate_standard_error", "bulk_density", "gravity",
-                                                   "mean_diameter")}
-        if point["width"] is not None and point["rate"] is not None:
-            series.setdefault(tuple(r[k] for k in others), []).append(point)
+        run = {name: number(r.get(f"dem.discharge.{name}")) for name in numbers}
+        run.update({"point": r["point"], "clogged": r.get("dem.discharge.clogged"),
+                    "steady": r.get("dem.discharge.steady"),
+                    "replicate": ", ".join(f"{k}={r[k]}" for k in replicate_keys)})
+        if run["width"] is not None:
+            series.setdefault(tuple(r[k] for k in others), []).append(run)
     fig, ax = plt.subplots(figsize=(8, 5))
     fits = []
-    for n, (label_values, points) in enumerate(sorted(series.items())):
+    for n, (label_values, runs) in enumerate(sorted(series.items())):
         colour = f"C{n % 10}"
         label = ", ".join(f"{key}={value}" for key, value in zip(others, label_values))
-        points.sort(key=lambda p: p["width"])
-        get = lambda name: np.array([np.nan if p[name] is None else p[name] for p in points])  # noqa: E731
-        D, W, sigma = get("width"), get("rate"), get("rate_standard_error")
-        ax.errorbar(D * 1e3, W, yerr=np.nan_to_num(sigma), fmt="o", color=colour, capsize=3,
-                    label=f"{label + ': ' if label else ''}DEM, steady rate +- standard error")
+        prefix = f"{label}: " if label else ""
         dimensions = {number(r.get("dem.dimension")) for r in done} - {None}
         if dimensions - {2}:
             # In 3D the rate is kg/s through a slot of the die's depth: not the 2D law's kg/s per metre.
             fit = {"reason": "a 3D run: Beverloo's 2D law takes a rate per metre of slot; not fitted",
-                   "points": int(len(points))}
+                   "points": len(runs), "widths": [], "excluded": [], "warnings": []}
         else:
-            fit = fit_beverloo(D, W, get("bulk_density"), get("gravity"), get("mean_diameter"), sigma=sigma)
+            fit = fit_runs(runs)
         fit["law"] = "beverloo"
         fit["series"] = dict(zip(others, label_values))
+        if replicate_keys:
+            fit["replicate_keys"] = list(replicate_keys)
         fits.append(fit)
+        # Every run (small), the clogged ones crossed; each width's mean with its error.
+        excluded = {e["point"] for e in fit["excluded"]}
+        unsteady = {w["point"] for w in fit["warnings"]}
+        shown = [r for r in runs if r["rate"] is not None]
+        for subset, marker, what in (([r for r in shown if r["point"] not in excluded | unsteady], ".", "runs"),
+                                     ([r for r in shown if r["point"] in unsteady], "^", "runs not steady"),
+                                     ([r for r in shown if r["point"] in excluded], "x", "runs left out")):
+            if subset:
+                ax.plot([r["width"] * 1e3 for r in subset], [r["rate"] for r in subset], marker, color=colour,
+                        alpha=0.6, ms=6, label=f"{prefix}{what}")
+        table = fit["widths"]
+        if table:
+            D = np.array([row["width"] for row in table])
+            W = np.array([row["rate"] for row in table])
+            sigma = np.array([np.nan if row["standard_error"] is None else row["standard_error"] for row in table])
+            replicated = any(row["n"] > 1 for row in table)
+            ax.errorbar(D * 1e3, W, yerr=np.nan_to_num(sigma), fmt="o", color=colour, capsize=3, mfc="none",
+                        label=f"{prefix}{'mean over runs' if replicated else 'steady rate'} +- standard error")
         name = f"fit{' (' + label + ')' if label else ''}"
+        for row in table:
+            spread = (f", spread {row['spread']:.3g}, between-run se {row['between_standard_error']:.3g}"
+                      if row["spread"] is not None else "")
+            within = row["within_standard_error"]
+            print(f"{name}: D = {row['width'] * 1e3:.4g} mm: n = {row['n']}, mean W = {row['rate']:.4g}{spread}, "
+                  f"within-run se {'n/a' if within is None else f'{within:.3g}'}, "
+                  f"se {'n/a' if row['standard_error'] is None else format(row['standard_error'], '.3g')}")
+        mm = lambda width: "n/a" if width is None else f"{width * 1e3:.4g} mm"  # noqa: E731
+        for e in fit["excluded"]:
+            print(f"{name}: left out {e['point']} (D = {mm(e['width'])}): {e['reason']}")
+        for w in fit["warnings"]:
+            print(f"{name}: warning: {w['point']} (D = {mm(w['width'])}) {w['warning']}")
         if "C" in fit and "reason" not in fit:
             grid = np.linspace(max(fit["k"] * fit["d"], 0.0), D.max() * 1.1, 300)
             interval = lambda q: (f" [{fit[q + '_ci95'][0]:.3g}, {fit[q + '_ci95'][1]:.3g}]"  # noqa: E731
                                   if q + "_ci95" in fit else "")
             ax.plot(grid * 1e3, beverloo(grid, fit["C"], fit["k"], fit["rho_b"], fit["g"], fit["d"]), "-",
-                    color=colour, label=f"{label + ': ' if label else ''}Beverloo C = {fit['C']:.3g}{interval('C')}, "
+                    color=colour, label=f"{prefix}Beverloo C = {fit['C']:.3g}{interval('C')}, "
                                         f"k = {fit['k']:.3g}{interval('k')} (95 %)")
+            chi2 = f", chi2/dof {fit['chi2_per_dof']:.3g}" if "chi2_per_dof" in fit else ""
             print(f"{name}: C = {fit['C']:.6g}{interval('C')}, k = {fit['k']:.6g}{interval('k')} (95 %), "
-                  f"rms {fit['rms']:.3g} over {fit['points']} points")
+                  f"rms {fit['rms']:.3g} over {fit['points']} points ({fit['runs']} runs){chi2}")
         else:
             print(f"{name}: none, {fit['reason']}")
     ax.set_xlabel("outlet width D (mm)")

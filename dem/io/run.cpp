@@ -135,10 +135,25 @@ nlohmann::json discharge_json(const Study& study, const Simulation<dim>& sim, do
   if (s.has_rate) {
     json["rate"] = s.rate;
     json["rate_standard_error"] = s.rate_standard_error;
+    json["block_rate_standard_error"] = s.block_rate_standard_error;
+    json["block_rates"] = s.block_rates;
+    json["trend_relative_change"] = s.trend_relative_change;
+    if (std::isfinite(s.trend_t)) json["trend_t"] = s.trend_t;
+    json["trend_p"] = s.trend_p;
+    json["steady"] = s.steady;
   } else {
     json["no_rate_because"] = fmt::format("{} departures in the steady window; the rate needs {}",
                                           s.particles_in_window, SteadyWindowRule{}.min_departures);
   }
+  std::vector<geometry::Vec2> centres;
+  for (const auto& x : sim.particles().position) centres.emplace_back(x.x(), x.y());
+  const Clogging c =
+      clogging(sim.departures(), s, sim.time(), sim.end_reason() == EndReason::equilibrium,
+               particles_above_opening(study.die.outline, centres, sim.settings().gravity.template head<2>()));
+  json["clogged"] = c.clogged;
+  json["quiet_time"] = c.quiet_time;
+  json["clog_quiet_time"] = c.quiet_needed;
+  json["particles_above_opening"] = c.particles_above_opening;
   if (bulk_solid_fraction >= 0.0) {
     json["bulk_region"] = study.metrics.bulk_region;
     json["bulk_solid_fraction"] = bulk_solid_fraction;

@@ -18,3 +18,6 @@ set_tests_properties(cli.beverloo_fit PROPERTIES LABELS "unit" TIMEOUT 120)
 # A CI-size sweep of studies/hopper-discharge.toml over the outlet width, end to end.
 add_test(NAME cli.discharge_sweep COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/discharge_sweep_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.discharge_sweep PROPERTIES LABELS "e2e" TIMEOUT 300)
+# A narrow outlet that arches (clogged) and the study's 6 d one that flows, 600 disks each.
+add_test(NAME cli.discharge_clog COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/discharge_clog_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.discharge_clog PROPERTIES LABELS "e2e" TIMEOUT 120)

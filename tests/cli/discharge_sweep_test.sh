@@ -48,9 +48,16 @@ for r in rows:
     # A settled bed of disks of one size: a solid fraction between random loose and hexagonal packing.
     check(0.78 < summary["bulk_solid_fraction"] < 0.907, f"bulk solid fraction {summary['bulk_solid_fraction']}")
     check(0.0020 < summary["mean_diameter"] < 0.0024, f"mean diameter {summary['mean_diameter']}")
+    # Flowing outlets (6 to 14 d): not clogged; the trend test ran on the window's 8 blocks.
+    check(summary["clogged"] is False, f"clogged {summary}")
+    check(isinstance(summary["steady"], bool) and len(summary["block_rates"]) == 8, f"trend {summary}")
+    check(r["dem.discharge.clogged"] == "false" and r["dem.discharge.steady"] in ("true", "false"),
+          f"sweep.csv's clogged and steady: {r.get('dem.discharge.clogged')}, {r.get('dem.discharge.steady')}")
 fit = json.load(open(root / "sweep.json"))["plot"]["fit"][0]
 print(f"Beverloo at CI size: C = {fit.get('C')} {fit.get('C_ci95')}, k = {fit.get('k')} {fit.get('k_ci95')}")
 check(fit.get("law") == "beverloo" and "reason" not in fit, f"a fit: {fit}")
+# One seed: one run a width, none left out.
+check([w["n"] for w in fit.get("widths", [])] == [1, 1, 1] and fit.get("excluded") == [], f"the fit's points: {fit}")
 # Plausible: 2D silos give C of order 1 and k of order 1 (docs/discharge.md); a wide margin at CI size.
 check(math.isfinite(fit.get("C", math.nan)) and 0.3 < fit["C"] < 3.0, f"C = {fit.get('C')}")
 check(math.isfinite(fit.get("k", math.nan)) and 0.0 < fit["k"] < 3.0, f"k = {fit.get('k')}")

@@ -2,11 +2,17 @@
 // between 20 % and 70 % of the departed mass (or half of all the powder, if sooner), that its least-squares rate is the
 // rate of departures made at a known constant rate (exactly, and within a few
 // standard errors when the times are jittered), and that it gives no rate with
-// too few departures; and that outflow_by_edge reports each open edge's length.
+// too few departures; that the rate's standard error is the scatter of the
+// least-squares rate over many random departure series; that the block rates'
+// trend test finds a steady rate steady (at its level's rate) and a decaying one
+// not; that a stopped flow with powder over the opening is clogged and a flowing
+// or emptied one is not; and that outflow_by_edge reports each open edge's length.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <iostream>
 #include <random>
 #include <vector>
 
@@ -99,6 +105,145 @@ TEST(SteadyDischarge, TooFewDeparturesGiveNoRate) {
   EXPECT_FALSE(s.has_rate);
   EXPECT_EQ(s.particles_in_window, 16);
   EXPECT_FALSE(steady_discharge({}, 1.0).has_rate);
+}
+
+// `n` departures of a Poisson-like flow from t = 0: `burst` departures at once
+// (1 to `burst`, uniformly) at exponential intervals of mean burst_mean / rate
+// (departures per second), masses uniform in [m, 1.44 m] (radii 1 to 1.2).
+std::vector<Departure> random_flow(std::mt19937_64& random, int n, double rate, double m, int burst = 1) {
+  std::uniform_int_distribution<int> size(1, burst);
+  std::uniform_real_distribution<double> scale(1.0, 1.44);
+  std::exponential_distribution<double> interval(rate / ((1.0 + burst) / 2.0));
+  std::vector<Departure> d;
+  double t = 0.0;
+  while (static_cast<int>(d.size()) < n) {
+    t += interval(random);
+    for (int k = size(random); k > 0 && static_cast<int>(d.size()) < n; --k) {
+      const double f = scale(random);
+      d.push_back({static_cast<std::int64_t>(d.size()), 5, 0, t, m * f, 0.001 * std::sqrt(f)});
+    }
+  }
+  return d;
+}
+
+TEST(SteadyDischarge, TheRatesStandardErrorIsTheScatterOfTheLeastSquaresRate) {
+  // 4000 series of 1500 departures at 800 a second, each analysed alone: the
+  // reported standard errors' root mean square against the rates' standard
+  // deviation over the series. Single departures (Poisson), and bursts of 1 to 4
+  // at once (correlated within a block: a Poisson formula would be 1.6 x off).
+  // Tolerance 7 %: the two estimates' sampling errors over 4000 series are about
+  // 1.2 % together, the batch-means estimate's own bias (8 blocks, the window's
+  // ends chosen from the data) 0 to 3 %; the blocks' rates' spread (the secant's
+  // error, what summary.json reported before) is 8-10 % low and is shown to fail.
+  for (const int burst : {1, 4}) {
+    std::mt19937_64 random(11 + burst);
+    const int series = 4000;
+    double sum = 0.0, square = 0.0, se_square = 0.0, secant_square = 0.0;
+    for (int k = 0; k < series; ++k) {
+      const std::vector<Departure> d = random_flow(random, 1500, 800.0, 0.03, burst);
+      double departed = 0.0;
+      for (const Departure& x : d) departed += x.mass;
+      const SteadyDischarge s = steady_discharge(d, departed);  // as much still in: the 70 % end applies
+      ASSERT_TRUE(s.has_rate);
+      sum += s.rate;
+      square += s.rate * s.rate;
+      se_square += s.rate_standard_error * s.rate_standard_error;
+      secant_square += s.block_rate_standard_error * s.block_rate_standard_error;
+    }
+    const double mean = sum / series;
+    const double scatter = std::sqrt((square - series * mean * mean) / (series - 1));
+    const double reported = std::sqrt(se_square / series), secant = std::sqrt(secant_square / series);
+    EXPECT_NEAR(reported / scatter, 1.0, 0.07) << "bursts of up to " << burst;
+    std::cout << "bursts of up to " << burst << ": reported / actual " << reported / scatter << ", secant's "
+              << secant / scatter << "\n";
+    EXPECT_LT(secant / scatter, 0.93) << "the secant's error passes too: the test cannot tell them apart";
+    // The mean rate: 800 a second of mean mass 1.22 x 0.03 kg, within 0.5 % (about 10 of the mean's errors).
+    EXPECT_NEAR(mean, 800.0 * 0.0366, 0.005 * 800.0 * 0.0366);
+  }
+}
+
+TEST(SteadyDischarge, ASteadyRateIsSteadyAndADecayingOneIsNot) {
+  // Constant rate: 1000 Poisson series of 2000 departures; the trend test at 5 %
+  // flags between 3 and 7.5 % of them (binomial spread 0.7 %: the level holds;
+  // the normal quantile in place of Student's t for 6 degrees of freedom would
+  // flag 9.8 %).
+  std::mt19937_64 random(5);
+  int flagged = 0;
+  for (int k = 0; k < 1000; ++k) {
+    const SteadyDischarge s = steady_discharge(random_flow(random, 2000, 800.0, 0.03), 100.0);
+    ASSERT_TRUE(s.has_rate);
+    ASSERT_EQ(s.block_rates.size(), 8u);
+    flagged += !s.steady;
+  }
+  EXPECT_GE(flagged, 30);
+  EXPECT_LE(flagged, 75);
+  // One seeded series (any has a 5 % chance of being flagged; this one's p is 0.29):
+  // steady, its relative change small (8 blocks of about 125 departures: 0.11 a standard error).
+  std::mt19937_64 other(7);
+  const SteadyDischarge one = steady_discharge(random_flow(other, 2000, 800.0, 0.03), 100.0);
+  EXPECT_TRUE(one.steady) << "p = " << one.trend_p;
+  EXPECT_GT(one.trend_p, 0.05);
+  EXPECT_LT(std::abs(one.trend_relative_change), 0.25);
+
+  // A rate falling linearly from r0 to 0.4 r0 over the run (time-rescaled Poisson
+  // departures, 20000): in the window (20 to 70 % of what left, at t/T = 0.1464
+  // and 0.5969) it falls from 0.9121 r0 to 0.6419 r0, a relative change of -0.348.
+  // Detected (p < 1e-3; about 10 standard errors, p near 1e-4 with 6 degrees of
+  // freedom), the change within 0.1 (3 of its standard errors, 0.035 with 1250
+  // departures a block).
+  std::vector<Departure> d = random_flow(random, 20000, 800.0, 0.03);
+  const double a = 0.6, total_time = d.back().time / (1.0 - a / 2.0);
+  for (Departure& x : d) {  // Lambda(t) = r0 (t - a t^2 / (2 T)) = r0 s: t from the operational time s
+    x.time = total_time / a * (1.0 - std::sqrt(1.0 - 2.0 * a * x.time / total_time));
+  }
+  const SteadyDischarge s = steady_discharge(d, 1000.0);
+  ASSERT_TRUE(s.has_rate);
+  EXPECT_FALSE(s.steady);
+  EXPECT_LT(s.trend_p, 1e-3);
+  EXPECT_NEAR(s.trend_relative_change, -0.348, 0.1);
+}
+
+TEST(Clogging, AFlowThatStoppedOverPowderIsCloggedAndOneThatRanOrEmptiedIsNot) {
+  // 500 departures from 0.4 s at 1 ms intervals (the window's mean interval 1 ms:
+  // the quiet time needed is the 0.1 s floor, 20 intervals being 0.02 s).
+  const std::vector<Departure> d = at_constant_rate(500, 0.01, 10.0, 0.4);  // the last at 0.899 s
+  const SteadyDischarge window = steady_discharge(d, 5.0);
+  const Clogging stopped = clogging(d, window, 1.2, false, 40);
+  EXPECT_TRUE(stopped.clogged);
+  EXPECT_NEAR(stopped.quiet_time, 1.2 - 0.899, 1e-12);
+  EXPECT_DOUBLE_EQ(stopped.quiet_needed, 0.1);
+  EXPECT_EQ(stopped.particles_above_opening, 40);
+  // Still flowing at the end (quiet 0.05 s < 0.1 s), or stopped with nothing over the opening (emptied).
+  EXPECT_FALSE(clogging(d, window, 0.949, false, 40).clogged);
+  EXPECT_FALSE(clogging(d, window, 1.2, false, 0).clogged);
+  // Ended at rest with powder over the opening: an arch, however short the quiet time.
+  EXPECT_TRUE(clogging(d, window, 0.91, true, 3).clogged);
+  EXPECT_FALSE(clogging(d, window, 0.91, true, 0).clogged);
+  // A slow flow (one departure every 20 ms): the quiet time needed is 20 intervals, 0.4 s.
+  const std::vector<Departure> slow = at_constant_rate(100, 0.01, 0.5, 0.4);  // the last at 2.38 s
+  const Clogging paused = clogging(slow, steady_discharge(slow, 1.0), 2.68, false, 40);
+  EXPECT_NEAR(paused.quiet_needed, 0.4, 1e-9);
+  EXPECT_FALSE(paused.clogged);
+  EXPECT_TRUE(clogging(slow, steady_discharge(slow, 1.0), 2.79, false, 40).clogged);
+}
+
+TEST(Clogging, ParticlesOverTheOpeningAreThoseWhoseFallMeetsItFirst) {
+  // A 3 x 3 box, its floor open between x = 1 and 2 (edge 1), a shelf from the
+  // right wall over x = 1.2 to 3 at y = 1 to 1.1 (edges 4 to 6).
+  const std::vector<geometry::Vec2> corners{{0, 0},     {1, 0},     {2, 0},   {3, 0}, {3, 1},
+                                            {1.2, 1.0}, {1.2, 1.1}, {3, 1.1}, {3, 3}, {0, 3}};
+  std::vector<geometry::EdgeKind> kinds(corners.size(), geometry::EdgeKind::wall);
+  kinds[1] = geometry::EdgeKind::atmosphere;
+  const geometry::Outline outline(corners, kinds);
+  const geometry::Vec2 g(0.0, -9.81);
+  EXPECT_EQ(particles_above_opening(outline, {{1.1, 2.0}}, g), 1);  // falls past the shelf's tip into the outlet
+  EXPECT_EQ(particles_above_opening(outline, {{1.5, 2.0}}, g), 0);  // lands on the shelf
+  EXPECT_EQ(particles_above_opening(outline, {{1.5, 0.5}}, g), 1);  // under the shelf, over the outlet
+  EXPECT_EQ(particles_above_opening(outline, {{2.5, 0.5}}, g), 0);  // over the floor
+  EXPECT_EQ(particles_above_opening(outline, {{0.5, 2.0}, {1.1, 2.0}, {1.9, 0.2}}, g), 2);
+  EXPECT_EQ(particles_above_opening(outline, {{1.5, 0.5}}, {0.0, 0.0}), 0);  // no gravity: nothing is over anything
+  // Gravity along +x: the open edge is never below anything.
+  EXPECT_EQ(particles_above_opening(outline, {{1.5, 0.5}}, {9.81, 0.0}), 0);
 }
 
 TEST(OutflowByEdge, ReportsEachOpenEdgesLength) {

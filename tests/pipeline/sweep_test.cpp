@@ -158,6 +158,25 @@ TEST(SweepTable, HoldsEachFinishedPointsMetricsAndLeavesTheOthersEmpty) {
   EXPECT_EQ(table.points[0]["overrides"]["powder.friction"], "0.1");
 }
 
+TEST(SweepTable, GivesADischargesFlagsAsTrueOrFalseAndNoOtherBooleans) {
+  // summary.json's discharge block: its numbers and its steady and clogged flags
+  // become columns (the flags as true and false); a boolean elsewhere (resumed)
+  // and an array (the block rates) do not.
+  ScratchFolder out;
+  const SweepPlan plan = plan_sweep(kStudy, {"powder.friction=0.1,0.2"}, SweepMode::dem, out.path);
+  const SweepPoint& p = plan.points[0];
+  fs::create_directories(p.dir / "dem");
+  io::write_file_atomically(p.dir / "dem" / "summary.json",
+                            R"({"resumed": false, "discharge": {"rate": 2.5, "block_rates": [2, 3], "steady": true,)"
+                            R"( "clogged": false}})");
+  io::write_file_atomically(io::SweepLayout::point_done(p.dir),
+                            nlohmann::json{{"mode", "dem"}, {"study", p.resolved}}.dump());
+  EXPECT_EQ(sweep_table(plan).csv,
+            "point,powder.friction,status,dem.discharge.rate,dem.discharge.steady,dem.discharge.clogged\n"
+            "p000,0.1,done,2.5,true,false\n"
+            "p001,0.2,pending,,,\n");
+}
+
 TEST(SlurmScript, IsValidBashWithEveryPathQuoted) {
   ScratchFolder out;
   const fs::path folder = out.path / "it's a sweep";
