@@ -199,7 +199,10 @@ CaseInfo write_case(const Study& study, const std::string& model_name, const fs:
                                 "fi",
                                 snappy->two_d ? ", extrudeMesh makes it one cell thick"
                                               : ", extrudeMesh extrudes it through the depth",
-                                "runApplication extrudeMesh\n");
+                                "runApplication extrudeMesh\n"
+                                "# snappyHexMesh's refinement records, sized for the slab, not the extruded mesh.\n"
+                                "rm -f constant/polyMesh/cellLevel constant/polyMesh/pointLevel "
+                                "constant/polyMesh/level0Edge constant/polyMesh/surfaceIndex\n");
   v["solver_steps"] = options.processors > 1
                           ? "runApplication decomposePar -force\n"
                             "# OpenMPI refuses to run as root unless told to; harmless otherwise.\n"

@@ -394,6 +394,7 @@ RunSummary run_case(const CaseInfo& info, const RunOptions& options) {
   if (snapped) {
     step({"snappyHexMesh", "-overwrite"}, "snappyHexMesh");
     step({"extrudeMesh"}, "extrudeMesh");
+    for (const char* stale : kSnappyRefinementFiles) fs::remove(info.dir / "constant" / "polyMesh" / stale);
     step({"createPatch", "-overwrite"}, "createPatch");
     // The cells snapping skewed on even numbers: Debian's v1912 reconstructs the
     // velocity wrongly in odd-numbered skewed cells (snappy_mesh.hpp).

@@ -156,10 +156,11 @@ std::string background_block_mesh_dict(const SnappyMesh& mesh) {
 }
 
 std::string die_surface_stl(const geometry::Outline& outline, const SnappyMesh& mesh) {
-  // One slab beyond the snapped slab on both sides: the surface cuts it in
-  // x-y only, and the front and back come from the background box.
+  // One cell beyond the mesh's thickness on both sides (so it also covers the
+  // extruded 3D mesh in ParaView): the surface cuts the snapped slab in x-y
+  // only, and the front and back come from the background box.
   const double dz = mesh.slab_thickness();
-  const double z0 = mesh.z_min - dz, z1 = mesh.z_min + 2.0 * dz;
+  const double z0 = mesh.z_min - dz, z1 = mesh.z_max + dz;
   std::string out;
   for (geometry::EdgeKind kind : mesh.surface_kinds) {
     const char* name = patch_name(kind);

@@ -65,6 +65,13 @@ std::string snappy_hex_mesh_dict(const SnappyMesh& mesh);
 std::string extrude_mesh_dict(const SnappyMesh& mesh);
 std::string create_patch_dict(const SnappyMesh& mesh);
 
+// snappyHexMesh's refinement records in constant/polyMesh (hexRef8's cell and
+// point levels, its edge length, the surface each face snapped to): sized for
+// the snapped slab, wrong for the extruded mesh (3D: 224 levels for 448
+// cells), and read by renumberMesh, decomposePar and any later refinement, so
+// removed after extrudeMesh.
+inline constexpr const char* kSnappyRefinementFiles[] = {"cellLevel", "pointLevel", "level0Edge", "surfaceIndex"};
+
 // system/renumberMeshDict: renumberMesh's manual method, reading constant/cellMap.
 std::string renumber_mesh_dict();
 

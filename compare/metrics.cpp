@@ -328,8 +328,8 @@ Metrics compute_metrics(const Study& s, const GridFields& f, const DemFrame& dem
         if (std::isfinite(f.cfd_alpha[c]) && cfd_present(f.cfd_alpha[c], phases)) cfd_top[static_cast<size_t>(i)] = j;
       }
     }
-    double area = 0.0, uncovered = 0.0, dem_empty = 0.0, cfd_empty = 0.0, both = 0.0, either = 0.0, dem_cavity = 0.0,
-           cfd_cavity = 0.0;
+    double area = 0.0, uncovered = 0.0, dem_uncovered = 0.0, dem_empty = 0.0, cfd_empty = 0.0, both = 0.0, either = 0.0,
+           dem_cavity = 0.0, cfd_cavity = 0.0;
     for (int j = 0; j < grid.ny; ++j) {
       for (int i = 0; i < grid.nx; ++i) {
         // A die without regions is one cavity.
@@ -339,6 +339,7 @@ Metrics compute_metrics(const Study& s, const GridFields& f, const DemFrame& dem
         const size_t c = static_cast<size_t>(grid.index(i, j));
         if (!covered_by_cfd(f, c)) {
           uncovered += a;
+          if (dem_present(f.dem_solid_fraction[c], s)) dem_uncovered += a;
           continue;
         }
         const bool in_dem = dem_present(f.dem_solid_fraction[c], s);
@@ -359,6 +360,7 @@ Metrics compute_metrics(const Study& s, const GridFields& f, const DemFrame& dem
     m.fill_shape.cfd_cavity_share = area > 0 ? cfd_cavity / area : 0.0;
     m.fill_shape.cell_share = area > 0 ? grid.cell_area() / area : 0.0;
     m.fill_shape.uncovered_share = area + uncovered > 0 ? uncovered / (area + uncovered) : 0.0;
+    m.fill_shape.dem_filled_uncovered_share = area + uncovered > 0 ? dem_uncovered / (area + uncovered) : 0.0;
   }
 
   // The density where both have powder, cell by cell.

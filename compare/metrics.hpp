@@ -61,6 +61,9 @@ struct FillShape {
   // Of the die regions' area, the part no CFD cell covers: left out of every
   // share above for both methods (not counted as empty for the CFD).
   double uncovered_share = 0.0;
+  // Of that left-out area, the part where the DEM has powder (as a share of the
+  // die regions' area): what the comparison cannot see of the DEM's fill.
+  double dem_filled_uncovered_share = 0.0;
   // Pearson correlation and RMS difference of the two density fields over the
   // whole die, empty cells included: dominated by the shape, not the density.
   double density_correlation = 0.0, density_rms_difference = 0.0;

@@ -129,7 +129,10 @@ CfdResult read_openfoam_case(const fs::path& case_dir, double time) {
   }
   reader->SetFileName(foam_file.c_str());
   reader->SkipZeroTimeOff();
-  reader->Use64BitFloatsOn();  // double points and fields: float bounds would shift cells on the grid
+  // Asked for doubles, but VTK 9.1's reader returns its points and fields as
+  // floats regardless (measured): coordinates and values carry ~1e-7 relative
+  // round-off, which is why the cell mapping drops slivers under 1e-6 of a cell.
+  reader->Use64BitFloatsOn();
   reader->CreateCellToPointOff();
   vtk_read(case_dir, [&] { reader->UpdateInformation(); });
   reader->EnableAllCellArrays();

@@ -110,11 +110,22 @@ CompareSummary run_compare(const Study& study, CompareOptions o) {
   provenance.dem_mass = frame_mass(dem);
   provenance.dem_mass_departed = dem.mass_departed;
   if (info && info->start_mass > 0.0) {
-    // The mesh's own powder: at time 0 (after setFields) and at the compared time.
+    // The mesh's own powder: at time 0 (after setFields) and at the compared time,
+    // at the density and in the field the case was written with (a study
+    // recalibrated or overridden since would weigh the case's alpha wrongly).
     const double depth = study.die.is_3d() ? study.die.depth : 1.0;
+    CfdPhases written = phases;
+    written.powder_field = info->powder_field;
+    written.powder_density = info->powder_density;
+    const CfdResult start = read_openfoam_case(o.cfd_case, 0.0);
+    if (start.time != 0.0) {
+      throw std::runtime_error(fmt::format("{}: no time 0 (the start fill setFields writes); the case's start mass "
+                                           "cannot be measured. Run the case again (`diefill cfd`).",
+                                           o.cfd_case.string()));
+    }
     provenance.cfd_planned_start_mass = info->start_mass;
-    provenance.cfd_start_mass = cfd_powder_mass(read_openfoam_case(o.cfd_case, 0.0), phases, depth);
-    provenance.cfd_mass = cfd_powder_mass(cfd, phases, depth);
+    provenance.cfd_start_mass = cfd_powder_mass(start, written, depth);
+    provenance.cfd_mass = cfd_powder_mass(cfd, written, depth);
   }
   provenance.study_resolved = to_toml(study);
   // Held while the comparison is written: two compares into one folder would mix. Taken

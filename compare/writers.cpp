@@ -48,6 +48,7 @@ nlohmann::json fill_shape(const FillShape& f) {
           {"cfd_cavity_share", number(f.cfd_cavity_share)},
           {"cell_share", number(f.cell_share)},
           {"uncovered_share", number(f.uncovered_share)},
+          {"dem_filled_uncovered_share", number(f.dem_filled_uncovered_share)},
           {"density_correlation", number(f.density_correlation)},
           {"density_rms_difference", number(f.density_rms_difference)}};
 }

@@ -133,17 +133,26 @@ def compared_state(m):
             "(removed from the run); the DEM's fields are of what stayed.</p>") if departed else ""
     cfd_mass = (m.get("mass") or {}).get("cfd")
     if isinstance(cfd_mass, dict) and cfd_mass.get("start") and cfd_mass.get("left") is not None:
+        dem_start = mass.get("dem")
+        if dem_start and abs(cfd_mass["start"] / dem_start - 1) >= 1e-3:
+            note += (f"<p>The CFD started with {fmt(100 * (cfd_mass['start'] / dem_start - 1))} % more powder than the "
+                     "DEM (measured on its mesh: a snapped mesh's cut cells differ from the boxes the start fill was "
+                     "planned on).</p>")
         left = cfd_mass["left"] / cfd_mass["start"]
         if abs(left) >= 1e-3:
-            note += (f"<p>The CFD mesh holds {fmt(100 * left)} % less powder at the compared time than at its start "
-                     "(left through its open patches, or lost by the solver).</p>")
-    mesh = m.get("mesh") or {}
-    if mesh.get("area_error") is not None and (abs(mesh["area_error"]) >= 1e-3 or (mesh.get("covered_share") or 1) < 0.999):
-        uncovered = (m.get("fill_shape") or {}).get("uncovered_share") or 0
-        note += (f"<p>The CFD mesh (snapped to slanted walls) holds {fmt(mesh.get('meshed_area'))} m&sup2; of the die's "
+            change = f"{fmt(100 * left)} % less" if left > 0 else f"{fmt(-100 * left)} % more"
+            note += (f"<p>The CFD mesh holds {change} powder at the compared time than at its start "
+                     "(through its open patches, or the solver's mass error).</p>")
+    mesh, shape = m.get("mesh") or {}, m.get("fill_shape") or {}
+    covered = mesh.get("covered_share")
+    uncovered = shape.get("uncovered_share") or 0
+    if mesh.get("area_error") is not None and (abs(mesh["area_error"]) >= 1e-3 or (covered is not None and covered < 0.999)
+                                               or uncovered > (shape.get("cell_share") or 0)):
+        note += (f"<p>The CFD mesh holds {fmt(mesh.get('meshed_area'))} m&sup2; of the die's "
                  f"{fmt(mesh.get('die_area'))} m&sup2; ({fmt(100 * mesh['area_error'])} %) and covers "
-                 f"{fmt(100 * (mesh.get('covered_share') or 0))} % of it; the die area no cell covers "
-                 f"({fmt(100 * uncovered)} % of the regions compared) is left out of the fill shares of both methods.</p>")
+                 f"{fmt(100 * (covered or 0))} % of it; the die area no cell covers ({fmt(100 * uncovered)} % of the "
+                 f"regions compared, where the DEM has powder in {fmt(100 * (shape.get('dem_filled_uncovered_share') or 0))} "
+                 "%) is left out of the fill shares of both methods.</p>")
     return table(rows, ["method", "compared at (s)", "run ended", "state", "rms speed (m/s)", "start mass",
                         "mass in the die"]) + note
 

@@ -401,6 +401,9 @@ TEST(SnappyCase, ASlantedDieGetsTheSnappyRouteWithBlockMeshsPatchNames) {
   EXPECT_NE(read(info.dir / "system/createPatchDict").find("type empty;"), std::string::npos);
   const std::string allrun = read(info.dir / "Allrun");
   EXPECT_NE(allrun.find("runApplication blockMesh\nrunApplication snappyHexMesh -overwrite\nrunApplication extrudeMesh\n"
+                        "# snappyHexMesh's refinement records, sized for the slab, not the extruded mesh.\n"
+                        "rm -f constant/polyMesh/cellLevel constant/polyMesh/pointLevel "
+                        "constant/polyMesh/level0Edge constant/polyMesh/surfaceIndex\n"
                         "runApplication createPatch -overwrite\n"),
             std::string::npos)
       << allrun;
@@ -426,6 +429,11 @@ TEST(SnappyCase, ASlantedDieGetsTheSnappyRouteWithBlockMeshsPatchNames) {
   EXPECT_NE(patches_3d.find("name walls;"), std::string::npos) << patches_3d;
   EXPECT_NE(patches_3d.find("patches (front back);"), std::string::npos) << patches_3d;
   EXPECT_EQ(patches_3d.find("type empty;"), std::string::npos) << patches_3d;
+  EXPECT_NE(read(info_3d.dir / "Allrun").find("runApplication extrudeMesh\n"), std::string::npos);
+  // The surface spans the extruded mesh's thickness and a cell more each side (z -0.01 to 0.04).
+  const std::string stl_3d = read(info_3d.dir / "constant/triSurface/die.stl");
+  EXPECT_NE(stl_3d.find(" 0.04\n"), std::string::npos) << stl_3d.substr(0, 400);
+  EXPECT_NE(stl_3d.find(" -0.01\n"), std::string::npos) << stl_3d.substr(0, 400);
   const CaseInfo box = write_case(study("ci-small"), "interfoam", dir / "rectilinear");
   EXPECT_FALSE(box.snapped);
   for (const char* f : {"constant/triSurface", "system/snappyHexMeshDict", "system/extrudeMeshDict", "system/createPatchDict",

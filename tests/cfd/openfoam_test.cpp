@@ -102,7 +102,7 @@ TEST(OpenFoamMesh, ASlantedDieMeshesWithBlockMeshsPatchesAndPassesCheckMesh) {
   // one cell thick, exactly the patches and types a blockMesh die has (walls,
   // atmosphere, vent, frontAndBack empty), and the cells castellation keeps:
   // the background's whose centre is inside, but for any its surface pinches
-  // off (2 of 226 at the floor's corners).
+  // off (2 of 226 at the hopper's acute top corners).
   REQUIRE_OPENFOAM();
   const fs::path dir = fs::temp_directory_path() / "diefill-snappy-mesh-test";
   const CaseInfo info = write_case(test::study("tapered-die"), "interfoam", dir);
@@ -211,8 +211,8 @@ TEST(OpenFoamPhysics, HeavyFluidAtRestHasHydrostaticPressure) {
 // walls, p less the top row's p is the weight of the columns above it,
 // rho_powder g (H - y) + rho_air g (y_top - H), within 2 % (the issue's
 // tolerance for a slanted die). The interface lies on a background cell face
-// (y = 0.10), so the blockMesh box's 1e-4 is what to expect here too. Returns
-// the cells checked.
+// (y = 0.10); the snapped cells' reconstruction gives about 1.5e-3 (measured,
+// 2D and 3D), where the blockMesh box gives 1e-4. Returns the cells checked.
 int expect_tapered_hydrostatic(const Study& s, const fs::path& dir, const char* label) {
   const auto [info, run] = run_interfoam(s, dir);
   EXPECT_NE(read(dir / "log.checkMesh").find("Mesh OK."), std::string::npos);
@@ -300,6 +300,8 @@ TEST(OpenFoamPhysics, HeavyFluidAtRestInA3DTaperedDieHasHydrostaticPressure) {
   // die's volume (castellation drops no cell here; checked in 2D to 1e-3).
   EXPECT_NEAR(volume, s.die.outline.area() * 0.02, 1e-3 * s.die.outline.area() * 0.02);
   EXPECT_EQ(static_cast<long>(v.size()), info.cells);
+  // snappyHexMesh's refinement records (sized for the one-cell slab) are gone.
+  for (const char* stale : kSnappyRefinementFiles) EXPECT_FALSE(fs::exists(dir / "constant" / "polyMesh" / stale)) << stale;
   fs::remove_all(dir);
 }
 

@@ -370,6 +370,7 @@ TEST(CompareGridFields, DieAreaNoCfdCellCoversIsLeftOutNotCountedEmpty) {
   EXPECT_NEAR(m.mesh.area_error(), -2.0 / 50, 1e-12);
   EXPECT_NEAR(m.mesh.covered_share, 48.0 / 50, 1e-12);
   EXPECT_NEAR(m.fill_shape.uncovered_share, 0.25, 1e-12);
+  EXPECT_NEAR(m.fill_shape.dem_filled_uncovered_share, 0.25, 1e-12);  // the DEM's lattice fills the left-out cell
   EXPECT_NEAR(m.fill_shape.cfd_empty_share, 0.0, 1e-12);  // was 1/4 when uncovered counted as empty
   EXPECT_NEAR(m.fill_shape.overlap, 1.0, 1e-12);
   ASSERT_EQ(m.regions.size(), 1u);
