@@ -9,17 +9,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "geometry/segment.hpp"
+
 namespace diefill::cfd {
 
 namespace {
 
 int cells_on(double length, double cell_size) { return std::max(1, static_cast<int>(std::lround(length / cell_size))); }
-
-double distance_to_segment(const geometry::Vec2& p, const geometry::Vec2& a, const geometry::Vec2& b) {
-  const geometry::Vec2 ab = b - a;
-  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return (p - (a + t * ab)).norm();
-}
 
 // Cell faces along one axis: through every coordinate of `at` (sorted), each
 // interval cut into cells of about cell_size, and one more cell of its
@@ -116,7 +112,7 @@ SnappyMesh plan_snappy_mesh(const geometry::Outline& outline, double cell_size, 
       // snapping moves the cell holding it out of the die.
       double nearest = INFINITY;
       for (const geometry::Edge& e : outline.edges())
-        nearest = std::min(nearest, distance_to_segment(centre, e.a, e.b));
+        nearest = std::min(nearest, geometry::distance_to_segment(centre, e.a, e.b));
       if (nearest > deepest) {
         deepest = nearest;
         mesh.location_in_mesh = {centre.x(), centre.y(), mesh.z_min + 0.5 * mesh.slab_thickness()};

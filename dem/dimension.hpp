@@ -90,4 +90,14 @@ Vec local_damping_vector(const Vec& force, const Vec& velocity, double alpha) {
   return -alpha * force.cwiseAbs().cwiseProduct(velocity.cwiseSign());
 }
 
+// A point or vector in 3D (2D: z = 0): for departures and ParaView.
+template <typename Vec>
+Eigen::Vector3d as_3d(const Vec& v) {
+  if constexpr (Vec::RowsAtCompileTime == 2) {
+    return Eigen::Vector3d(v.x(), v.y(), 0.0);
+  } else {
+    return v;
+  }
+}
+
 }  // namespace diefill::dem

@@ -19,7 +19,8 @@ using Vec2 = Dimension<2>::Vec;
 // nothing starts poking out of the top either).
 double distance_to_outline(const geometry::Outline& outline, const Vec2& p) {
   double nearest = std::numeric_limits<double>::infinity();
-  for (const geometry::Edge& e : outline.edges()) nearest = std::min(nearest, distance_to_segment(p, e.a, e.b));
+  for (const geometry::Edge& e : outline.edges())
+    nearest = std::min(nearest, geometry::distance_to_segment(p, e.a, e.b));
   return nearest;
 }
 

@@ -103,13 +103,9 @@ Simulation<dim>::Simulation(std::vector<Wall<dim>> walls, Particles<dim> particl
   place_wall_sets(time_);
   wrap_periodic_positions();
   rebuild_neighbours();
-  for (std::size_t p = 0; outline_ && p < particles_.size(); ++p) {
-    if (outline_->contains(in_outline_frame(particles_.position[p]))) continue;
-    const Vec& x = particles_.position[p];
-    throw std::runtime_error(fmt::format("particle {} starts outside the die, at ({:.6g}, {:.6g}): place the powder "
-                                         "inside the outline.", particles_.id[p], x[0], x[1]));
-  }
-  check_leaks(true, 0.0);  // a non-finite state, or (3D) a centre behind the front or back wall
+  find_plane_walls();
+  // A particle outside the outline, a non-finite state, or (3D) a centre behind the front or back wall.
+  check_leaks(LeakScan::start, 0.0);
   dt_ = settings_.time_step.fixed_cycles > 0 ? settings_.time_step.fixed
                                              : settings_.time_step.safety * critical_time_step();
   // The first cycle's contacts take the particles' velocities as v(t - dt/2):
@@ -267,7 +263,7 @@ void Simulation<dim>::step() {
   if (moved_far_ || appeared_or_vanished) rebuild_due_ = true;
 
   // The balance is of this cycle's force pass, the leaving particles with it.
-  const std::vector<std::size_t> leaving = check_leaks(moved_far_, step_dt);
+  const std::vector<std::size_t> leaving = check_leaks(moved_far_ ? LeakScan::all : LeakScan::candidates, step_dt);
   if (measure) measure_balance();
   remove_particles(leaving, step_dt);
   update_end_reason();

@@ -198,11 +198,21 @@ class Simulation {
   // -1 for a particle that is gone), in (i, j) and (particle, wall) order;
   // the lists must be rebuilt after it.
   void renumber_contacts(const std::vector<std::int32_t>& new_index);
-  // The particles whose centres left the outline through an open edge (every
-  // particle when `full`, else the candidates near an edge), in index order;
-  // throws through report_escape for one that left through a wall or vent, or
-  // whose state is not finite. `step_dt`: the step just taken (0: none).
-  std::vector<std::size_t> check_leaks(bool full, double step_dt) const;
+  // Which particles check_leaks looks at: every one at the start (one outside
+  // the outline starts outside, reported before a non-finite state or a centre
+  // behind a front or back wall), every one, or the candidates near an edge.
+  enum class LeakScan { start, all, candidates };
+  // The particles whose centres left the outline through an open edge, in
+  // index order; throws through report_escape for one that left through a wall
+  // or vent, or whose state is not finite, and for one whose centre (3D) is
+  // behind a front or back wall. `step_dt`: the step just taken (0: none).
+  std::vector<std::size_t> check_leaks(LeakScan scan, double step_dt) const;
+  // Throws for particle p, whose state is not finite or whose centre is behind a front or back wall.
+  [[noreturn]] void report_solid_escape(std::size_t p) const;
+  // (3D) The first active front or back wall (a plane) that particle p's centre is behind; nullptr: none.
+  const Wall<dim>* plane_wall_behind(std::size_t p) const;
+  // plane_walls_ from the walls' kinds (at construction and restore, where walls_ is set).
+  void find_plane_walls();
   // The outline edge particle p's centre crossed over the step just taken (the
   // first along its path x - step_dt v to x; ties go to an open edge), or,
   // where that finds none, the edge nearest to it (in the outline's frame).
@@ -226,6 +236,7 @@ class Simulation {
   // --- The walls and particles, and what is derived from them once.
   std::vector<Wall<dim>> walls_;
   std::vector<Wall<dim>> wall_rest_;  // the walls as built: wall sets at zero displacement
+  std::vector<std::size_t> plane_walls_;  // (3D) the positions in walls_ of the planes (front and back walls)
   Eigen::Vector2d outline_offset_ = Eigen::Vector2d::Zero();  // the die set's displacement now
   double quiet_after_ = -std::numeric_limits<double>::infinity();  // no wall set changes after this
   Particles<dim> particles_;

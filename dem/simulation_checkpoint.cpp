@@ -45,6 +45,7 @@ void Simulation<dim>::restore(const SimulationState<dim>& state) {
                                          "die or set of walls.", state.walls.size(), wall_rest_.size()));
   }
   walls_ = state.walls;
+  find_plane_walls();
   for (std::size_t k = 0; k < walls_.size(); ++k) {
     if (walls_[k].index != wall_rest_[k].index) {
       throw std::runtime_error(fmt::format("the checkpoint's wall {} is wall {} here: it belongs to another die or "

@@ -6,12 +6,50 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 
 namespace diefill::dem {
 
 template <int dim>
-std::vector<std::size_t> Simulation<dim>::check_leaks(bool full, double step_dt) const {
+void Simulation<dim>::find_plane_walls() {
+  plane_walls_.clear();
+  if constexpr (dim == 3) {
+    for (std::size_t k = 0; k < walls_.size(); ++k) {
+      if (walls_[k].kind == Wall<3>::Kind::plane) plane_walls_.push_back(k);
+    }
+  }
+}
+
+template <int dim>
+const Wall<dim>* Simulation<dim>::plane_wall_behind(std::size_t p) const {
+  // The front and back walls (a die with walls along z): a centre behind one passed through it.
+  if constexpr (dim == 3) {
+    for (std::size_t k : plane_walls_) {
+      const Wall<3>& w = walls_[k];
+      if (w.active && (particles_.position[p] - w.point).dot(w.normal) < 0.0) return &w;
+    }
+  }
+  return nullptr;
+}
+
+template <int dim>
+void Simulation<dim>::report_solid_escape(std::size_t p) const {
+  if (!state_is_finite(p)) report_escape(p);
+  if constexpr (dim == 3) {
+    if (const Wall<3>* w = plane_wall_behind(p)) {
+      const Vec& x = particles_.position[p];
+      throw std::runtime_error(
+          fmt::format("particle {} left the die through the {} wall at ({:.6g}, {:.6g}, {:.6g}) at cycle {} (it passed "
+                      "through a solid wall: the time step is too large or the wall stiffness too low).",
+                      particles_.id[p], w->normal.z() > 0.0 ? "front" : "back", x.x(), x.y(), x.z(), cycle_));
+    }
+  }
+  throw std::logic_error("report_solid_escape: the particle's state is finite and it is behind no wall.");
+}
+
+template <int dim>
+std::vector<std::size_t> Simulation<dim>::check_leaks(LeakScan scan, double step_dt) const {
   std::vector<std::size_t> leaving;
   // Outside the outline: through an open edge it leaves the die; through a
   // wall or a vent it passed a solid edge, and the run cannot go on.
@@ -21,21 +59,25 @@ std::vector<std::size_t> Simulation<dim>::check_leaks(bool full, double step_dt)
     leaving.push_back(p);
   };
   const auto& x = particles_.position;
-  if (full) {
+  if (scan != LeakScan::candidates) {
+    // At the start a particle outside the outline is reported first, before
+    // the first with a non-finite state or behind a front or back wall.
+    const bool start = scan == LeakScan::start;
+    std::optional<std::size_t> first_solid_escape;
     for (std::size_t p = 0; p < particles_.size(); ++p) {
-      if (!state_is_finite(p)) report_escape(p);
-      if constexpr (dim == 3) {
-        // The front and back walls (a die with walls along z): a centre behind one passed through it.
-        for (const Wall<3>& w : walls_) {
-          if (w.kind != Wall<3>::Kind::plane || !w.active || (x[p] - w.point).dot(w.normal) >= 0.0) continue;
-          throw std::runtime_error(fmt::format(
-              "particle {} left the die through the {} wall at ({:.6g}, {:.6g}, {:.6g}) at cycle {} (it passed "
-              "through a solid wall: the time step is too large or the wall stiffness too low).",
-              particles_.id[p], w.normal.z() > 0.0 ? "front" : "back", x[p].x(), x[p].y(), x[p].z(), cycle_));
-        }
+      if (!first_solid_escape && (!state_is_finite(p) || plane_wall_behind(p) != nullptr)) {
+        if (!start) report_solid_escape(p);
+        first_solid_escape = p;
       }
-      if (outline_ && !outline_->contains(in_outline_frame(x[p]))) judge(p);
+      if (!outline_ || outline_->contains(in_outline_frame(x[p]))) continue;
+      if (start) {
+        throw std::runtime_error(
+            fmt::format("particle {} starts outside the die, at ({:.6g}, {:.6g}): place the powder inside the outline.",
+                        particles_.id[p], x[p][0], x[p][1]));
+      }
+      judge(p);
     }
+    if (first_solid_escape) report_solid_escape(*first_solid_escape);
     return leaving;
   }
   if (!outline_) return leaving;
@@ -82,16 +124,13 @@ const geometry::Edge* Simulation<dim>::nearest_edge(std::size_t p) const {
   double best = std::numeric_limits<double>::infinity();
   const Eigen::Vector2d x = in_outline_frame(particles_.position[p]);
   for (const auto& e : outline_->edges()) {
-    const double d = distance_to_segment(x, e.a, e.b);
+    const double d = geometry::distance_to_segment(x, e.a, e.b);
     if (d < best) best = d, nearest = &e;
   }
   return nearest;
 }
 
 namespace {
-
-Eigen::Vector3d as_3d(const Eigen::Vector2d& v) { return {v.x(), v.y(), 0.0}; }
-Eigen::Vector3d as_3d(const Eigen::Vector3d& v) { return v; }
 
 // Keeps element p at new_index[p] (>= 0) and drops those at -1; the kept keep their order.
 template <typename T>
@@ -160,12 +199,18 @@ void Simulation<dim>::report_escape(std::size_t p, const geometry::Edge* through
                                        through, cycle));
 }
 
-template std::vector<std::size_t> Simulation<2>::check_leaks(bool full, double step_dt) const;
+template void Simulation<2>::find_plane_walls();
+template const Wall<2>* Simulation<2>::plane_wall_behind(std::size_t p) const;
+template void Simulation<2>::report_solid_escape(std::size_t p) const;
+template std::vector<std::size_t> Simulation<2>::check_leaks(LeakScan scan, double step_dt) const;
 template const geometry::Edge* Simulation<2>::crossed_edge(std::size_t p, double step_dt) const;
 template const geometry::Edge* Simulation<2>::nearest_edge(std::size_t p) const;
 template void Simulation<2>::remove_particles(const std::vector<std::size_t>& leaving, double step_dt);
 template void Simulation<2>::report_escape(std::size_t p, const geometry::Edge* through_edge) const;
-template std::vector<std::size_t> Simulation<3>::check_leaks(bool full, double step_dt) const;
+template void Simulation<3>::find_plane_walls();
+template const Wall<3>* Simulation<3>::plane_wall_behind(std::size_t p) const;
+template void Simulation<3>::report_solid_escape(std::size_t p) const;
+template std::vector<std::size_t> Simulation<3>::check_leaks(LeakScan scan, double step_dt) const;
 template const geometry::Edge* Simulation<3>::crossed_edge(std::size_t p, double step_dt) const;
 template const geometry::Edge* Simulation<3>::nearest_edge(std::size_t p) const;
 template void Simulation<3>::remove_particles(const std::vector<std::size_t>& leaving, double step_dt);

@@ -82,7 +82,7 @@ void Simulation<dim>::rebuild_neighbours() {
     const auto& edges = outline_->edges();
     for (std::int32_t p = 0; p < n; ++p) {
       for (std::size_t e = 0; e < edges.size(); ++e) {
-        if (distance_to_segment(in_outline_frame(x[p]), edges[e].a, edges[e].b) <= skin) {
+        if (geometry::distance_to_segment(in_outline_frame(x[p]), edges[e].a, edges[e].b) <= skin) {
           leak_candidates_.push_back({p, static_cast<std::int32_t>(e)});
         }
       }

@@ -23,6 +23,7 @@
 
 #include "dem/dimension.hpp"
 #include "geometry/outline.hpp"
+#include "geometry/segment.hpp"
 
 namespace diefill::dem {
 
@@ -179,21 +180,13 @@ inline WallProximity2 wall_proximity(const Wall<2>& wall, const std::vector<Wall
   return segment_proximity(wall, walls, centre, reach);
 }
 
-// Distance from a point to a segment (no ownership rules): for candidate lists.
-inline double distance_to_segment(const Dimension<2>::Vec& p, const Dimension<2>::Vec& a,
-                                  const Dimension<2>::Vec& b) {
-  const Dimension<2>::Vec ab = b - a;
-  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return (p - (a + t * ab)).norm();
-}
-
 }  // namespace diefill::dem
 
 namespace diefill::dem {
 
 // Distance from a particle centre to a wall, for candidate lists.
 inline double wall_distance(const Wall<2>& wall, const Dimension<2>::Vec& centre) {
-  return distance_to_segment(centre, wall.a, wall.b);
+  return geometry::distance_to_segment(centre, wall.a, wall.b);
 }
 
 inline void move_wall(Wall<2>& wall, double dt) {
@@ -314,7 +307,7 @@ inline WallProximity3 wall_proximity(const Wall<3>& wall, const std::vector<Wall
 inline double wall_distance(const Wall<3>& wall, const Dimension<3>::Vec& centre) {
   if (wall.kind == Wall<3>::Kind::plane) return std::abs((centre - wall.point).dot(wall.normal));
   if (wall.kind == Wall<3>::Kind::triangle) return (centre - closest_point_on_triangle(centre, wall.corner).point).norm();
-  const double in_plane = distance_to_segment(Eigen::Vector2d(centre.x(), centre.y()), wall.a, wall.b);
+  const double in_plane = geometry::distance_to_segment(Eigen::Vector2d(centre.x(), centre.y()), wall.a, wall.b);
   const double dz = centre.z() - std::clamp(centre.z(), wall.z_min, wall.z_max);
   return std::sqrt(in_plane * in_plane + dz * dz);
 }

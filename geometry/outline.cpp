@@ -1,6 +1,7 @@
 #include "geometry/outline.hpp"
 
 #include "geometry/polygon_clip.hpp"
+#include "geometry/segment.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -28,12 +29,6 @@ std::string point_text(const Vec2& p) {
 
 std::string edge_text(int i, const Vec2& a, const Vec2& b) {
   return "edge " + std::to_string(i) + " from " + point_text(a) + " to " + point_text(b);
-}
-
-double distance_to_segment(const Vec2& p, const Vec2& a, const Vec2& b) {
-  const Vec2 ab = b - a;
-  const double t = std::clamp((p - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-  return (p - (a + t * ab)).norm();
 }
 
 double cross(const Vec2& u, const Vec2& v) { return u.x() * v.y() - u.y() * v.x(); }

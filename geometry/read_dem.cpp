@@ -1,6 +1,8 @@
 // [dem]: the time step, end criteria, measurements, histories, output and wall sets; checks of [dem] against the die.
 #include "geometry/study_readers.hpp"
 
+#include "geometry/segment.hpp"
+
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -59,9 +61,7 @@ void refuse_fixed_step_past_contacts(StudySection& t, const DemTimeStep& step, c
 bool circle_inside(const Outline& outline, const Circle& c) {
   if (!outline.contains(c.centre)) return false;
   for (const Edge& e : outline.edges()) {
-    const Vec2 ab = e.b - e.a;
-    const double t = std::clamp((c.centre - e.a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
-    if ((c.centre - (e.a + t * ab)).norm() < c.radius * (1.0 - 1e-9)) return false;
+    if (distance_to_segment(c.centre, e.a, e.b) < c.radius * (1.0 - 1e-9)) return false;
   }
   return true;
 }

@@ -2,7 +2,6 @@
 """Animations of the fill as GIFs: the DEM particles frame by frame, and the CFD
 powder fraction at every written time.
     plot_animation.py out/STUDY -o DIR"""
-import argparse
 import glob
 from pathlib import Path
 
@@ -11,7 +10,7 @@ from matplotlib.animation import FuncAnimation, PillowWriter
 from matplotlib.collections import PatchCollection
 from matplotlib.patches import Circle
 
-from plotlib import die_edges, die_text, draw_die, open_h5, plt, text_attr
+from plotlib import die_edges, die_text, draw_die, input_output_parser, open_h5, plt, text_attr
 
 
 def dem_animation(dem_dir, output):
@@ -75,9 +74,7 @@ def cfd_animation(compare_dir, output):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("study_dir", help="out/STUDY")
-    parser.add_argument("-o", "--output", required=True)
+    parser = input_output_parser(__doc__, "study_dir", input_help="out/STUDY")
     args = parser.parse_args()
     study_dir, out = Path(args.study_dir), Path(args.output)
     out.mkdir(parents=True, exist_ok=True)

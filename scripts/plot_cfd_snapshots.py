@@ -2,17 +2,14 @@
 """CFD snapshots like the reference study's figures 4-11: the powder fraction
 with velocity vectors at chosen times, and the final pressure (figure 12).
     plot_cfd_snapshots.py out/STUDY/compare/MODEL -o DIR [--times 0.2 0.35 0.5 1.0]"""
-import argparse
 
 import numpy as np
 
-from plotlib import CompareResult, draw_die, open_h5, plt, save
+from plotlib import CompareResult, draw_die, input_output_parser, open_h5, plt, save
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("compare_dir")
-    parser.add_argument("-o", "--output", required=True)
+    parser = input_output_parser(__doc__, "compare_dir")
     parser.add_argument("--times", type=float, nargs="*", help="times to draw (default: four spread over the run)")
     args = parser.parse_args()
     c = CompareResult(args.compare_dir)

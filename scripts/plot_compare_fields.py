@@ -4,15 +4,12 @@ density and their difference; the CFD stress (gauge pressure; for kinetic the
 particles' pressure plus the gauge gas pressure) against the DEM vertical
 stress sigma_yy and their difference, with the DEM mean stress beside them
 (shown, not compared).   plot_compare_fields.py out/STUDY/compare/MODEL -o DIR"""
-import argparse
 
-from plotlib import CompareResult, finite_range, plt, save
+from plotlib import CompareResult, finite_range, input_output_parser, plt, save
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("compare_dir")
-    parser.add_argument("-o", "--output", required=True, help="folder for the figures")
+    parser = input_output_parser(__doc__, "compare_dir", output_help="folder for the figures")
     args = parser.parse_args()
     c = CompareResult(args.compare_dir)
     when = f"DEM t = {c.dem_time:.3g} s, CFD t = {c.cfd_time:.3g} s"

@@ -2,7 +2,6 @@
 """DEM measurements: the porosity in the measurement circles (spheres in 3D; a
 map and its distribution) and the tracked particles' speed against time.
     plot_dem_measurements.py out/STUDY/dem -o DIR"""
-import argparse
 import csv
 import glob
 from pathlib import Path
@@ -10,13 +9,11 @@ from pathlib import Path
 import numpy as np
 from matplotlib.patches import Circle
 
-from plotlib import die_edges, die_text, draw_die, open_h5, plt, save, text_attr
+from plotlib import die_edges, die_text, draw_die, input_output_parser, open_h5, plt, save, text_attr
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("dem_dir")
-    parser.add_argument("-o", "--output", required=True)
+    parser = input_output_parser(__doc__, "dem_dir")
     args = parser.parse_args()
     dem = Path(args.dem_dir)
     frames = sorted(glob.glob(str(dem / "frames" / "frame_*.h5")))

@@ -6,13 +6,12 @@ chains as lines whose width is proportional to the normal force (figure 22).
     scripts/plot_dem_snapshot.py out/STUDY/dem/frames/frame_000012.h5 -o snapshot.png
         [--colour speed|solid_fraction] [--no-chains] [--svg]
 """
-import argparse
 
 import numpy as np
 from matplotlib.collections import LineCollection, PatchCollection
 from matplotlib.patches import Circle
 
-from plotlib import EDGE_STYLE, die_edges, die_text, open_h5, plt, text_attr
+from plotlib import EDGE_STYLE, die_edges, die_text, input_output_parser, open_h5, plt, text_attr
 
 
 def local_solid_fraction(position, radius, window):
@@ -41,9 +40,7 @@ def local_solid_fraction(position, radius, window):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("frame", help="a DEM frame, out/STUDY/dem/frames/frame_NNNNNN.h5")
-    parser.add_argument("-o", "--output", required=True, help="PNG file to write")
+    parser = input_output_parser(__doc__, "frame", input_help="a DEM frame, out/STUDY/dem/frames/frame_NNNNNN.h5", output_help="PNG file to write")
     parser.add_argument("--colour", choices=["speed", "solid_fraction"], default="speed")
     parser.add_argument("--no-chains", action="store_true", help="leave out the force chains")
     parser.add_argument("--svg", action="store_true", help="also write an SVG beside the PNG")

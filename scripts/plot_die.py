@@ -1,18 +1,15 @@
 #!/usr/bin/python3
 """The die of a study as a figure: walls, open edges and vents, the named
 regions and the fill region.   plot_die.py out/STUDY/study.toml -o die.png"""
-import argparse
 import tomllib
 
 from matplotlib.patches import Rectangle
 
-from plotlib import die_edges, draw_die, plt, save
+from plotlib import die_edges, draw_die, input_output_parser, plt, save
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("study")
-    parser.add_argument("-o", "--output", required=True)
+    parser = input_output_parser(__doc__, "study")
     args = parser.parse_args()
     text = open(args.study).read()
     study = tomllib.loads(text)

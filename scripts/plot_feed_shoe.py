@@ -2,7 +2,6 @@
 """Feed-shoe and vibration results of a DEM run: the density map left behind
 (density_map.csv) and the wall forces over time (wall_forces.csv), titled with
 the fill ratio (fill_metrics.json).   plot_feed_shoe.py out/STUDY/dem -o DIR"""
-import argparse
 import csv
 import json
 import sys
@@ -10,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-from plotlib import plt, save
+from plotlib import input_output_parser, plt, save
 
 
 def read_csv(path):
@@ -19,9 +18,7 @@ def read_csv(path):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("dem_dir", help="the DEM output folder (out/STUDY/dem)")
-    parser.add_argument("-o", "--output", required=True, help="folder for the figures (PNG and SVG)")
+    parser = input_output_parser(__doc__, "dem_dir", input_help="the DEM output folder (out/STUDY/dem)", output_help="folder for the figures (PNG and SVG)")
     parser.add_argument("--sets", default="", help="comma-separated wall sets/edges to plot (default: every set)")
     args = parser.parse_args()
     dem = Path(args.dem_dir)

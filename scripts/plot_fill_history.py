@@ -2,16 +2,11 @@
 """Solid fraction of each named region over time, by DEM (lines) and CFD
 (dashes), with where each run ended (at rest or still moving): the fill history.
     plot_fill_history.py out/STUDY/compare/MODEL -o DIR"""
-import argparse
-
-
-from plotlib import CompareResult, open_h5, plt, save, text_attr
+from plotlib import CompareResult, input_output_parser, open_h5, plt, save, text_attr
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("compare_dir")
-    parser.add_argument("-o", "--output", required=True)
+    parser = input_output_parser(__doc__, "compare_dir")
     args = parser.parse_args()
     c = CompareResult(args.compare_dir)
     with open_h5(c.dir / "series.h5") as f:

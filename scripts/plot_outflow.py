@@ -3,20 +3,17 @@
 run's outflow.csv (one row per particle that left). Nothing is drawn when no
 particle left.
     plot_outflow.py out/STUDY/dem -o DIR"""
-import argparse
 import csv
 import json
 from pathlib import Path
 
 import numpy as np
 
-from plotlib import plt, save
+from plotlib import input_output_parser, plt, save
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("dem_dir")
-    parser.add_argument("-o", "--output", required=True)
+    parser = input_output_parser(__doc__, "dem_dir")
     args = parser.parse_args()
     dem = Path(args.dem_dir)
     path = dem / "outflow.csv"

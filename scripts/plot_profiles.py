@@ -4,12 +4,11 @@ stress sigma_yy against the CFD's stress (the gauge pressure; for kinetic the
 particles' pressure plus the gauge gas pressure), the DEM's mean stress beside
 them (shown, not compared), the hydrostatic line and the fitted Janssen curves.
     plot_profiles.py out/STUDY/compare/MODEL -o DIR"""
-import argparse
 import csv
 
 import numpy as np
 
-from plotlib import CompareResult, plt, save
+from plotlib import CompareResult, input_output_parser, plt, save
 
 
 def janssen_label(fit):
@@ -23,9 +22,7 @@ def janssen_label(fit):
 
 
 def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("compare_dir")
-    parser.add_argument("-o", "--output", required=True)
+    parser = input_output_parser(__doc__, "compare_dir")
     args = parser.parse_args()
     c = CompareResult(args.compare_dir)
     with open(c.dir / "profiles.csv") as f:

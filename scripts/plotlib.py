@@ -2,6 +2,7 @@
 CSV, JSON) and drawing the die, so that every figure has the same look:
 axes in metres, colour bars with units, a title naming study, model and time.
 Run with /usr/bin/python3 (Debian's, which has matplotlib, h5py and numpy)."""
+import argparse
 import contextlib
 import json
 import sys
@@ -14,6 +15,17 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402,F401  (re-exported)
 import numpy as np  # noqa: E402
+
+
+def input_output_parser(doc, input_name, input_help=None, output_help=None):
+    """The command line most scripts share, `SCRIPT INPUT -o OUTPUT`: a parser
+    described by the first line of the script's docstring `doc`, with the
+    positional `input_name` and the required -o/--output. Add the script's own
+    options to it, then parse."""
+    parser = argparse.ArgumentParser(description=doc.split("\n")[0])
+    parser.add_argument(input_name, help=input_help)
+    parser.add_argument("-o", "--output", required=True, help=output_help)
+    return parser
 
 
 @contextlib.contextmanager

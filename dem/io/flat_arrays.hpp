@@ -58,14 +58,4 @@ std::vector<T> unflatten(const std::vector<double>& flat, const std::string& wha
   return out;
 }
 
-// A point in 3D for ParaView (2D: z = 0).
-template <typename Vec>
-Eigen::Vector3d as_3d(const Vec& v) {
-  if constexpr (Vec::RowsAtCompileTime == 2) {
-    return Eigen::Vector3d(v.x(), v.y(), 0.0);
-  } else {
-    return v;
-  }
-}
-
 }  // namespace diefill::dem

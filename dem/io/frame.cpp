@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "dem/dimension.hpp"
 #include "dem/io/flat_arrays.hpp"
 #include "dem/io/vtk_files.hpp"
 #include "geometry/study_file.hpp"

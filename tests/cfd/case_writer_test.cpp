@@ -24,6 +24,7 @@
 #include "cfd_cases/templates.hpp"
 #include "cfd_test_support.hpp"
 #include "dem/generation.hpp"
+#include "geometry/segment.hpp"
 
 namespace diefill::cfd {
 namespace {
@@ -478,8 +479,7 @@ TEST(SnappyCase, BackgroundCoversTheDieByACellAndLocationInMeshIsInside) {
   const geometry::Vec2 p(m.location_in_mesh.x(), m.location_in_mesh.y());
   EXPECT_TRUE(s.die.outline.contains(p));
   for (const geometry::Edge& e : s.die.outline.edges()) {
-    const double t = std::clamp((p - e.a).dot(e.b - e.a) / (e.b - e.a).squaredNorm(), 0.0, 1.0);
-    EXPECT_GT((p - (e.a + t * (e.b - e.a))).norm(), s.cfd.cell_size) << "edge " << e.index;
+    EXPECT_GT(geometry::distance_to_segment(p, e.a, e.b), s.cfd.cell_size) << "edge " << e.index;
   }
   EXPECT_DOUBLE_EQ(m.location_in_mesh.z(), 0.5 * s.cfd.cell_size);
   // Every cell the start fill sees lies inside the die.

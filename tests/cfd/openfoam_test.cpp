@@ -18,6 +18,7 @@
 #include "cfd_cases/runner.hpp"
 #include "cfd_cases/snappy_mesh.hpp"
 #include "cfd_test_support.hpp"
+#include "geometry/segment.hpp"
 
 namespace diefill::cfd {
 namespace {
@@ -232,8 +233,7 @@ int expect_tapered_hydrostatic(const Study& s, const fs::path& dir, const char* 
     double d = INFINITY;
     for (const geometry::Edge& e : s.die.outline.edges()) {
       if (e.a.x() == e.b.x() || e.a.y() == e.b.y()) continue;
-      const double t = std::clamp((q - e.a).dot(e.b - e.a) / (e.b - e.a).squaredNorm(), 0.0, 1.0);
-      d = std::min(d, (q - (e.a + t * (e.b - e.a))).norm());
+      d = std::min(d, geometry::distance_to_segment(q, e.a, e.b));
     }
     return d;
   };
