@@ -27,3 +27,7 @@ set_tests_properties(e2e.interrupted_study PROPERTIES COST 120 LABELS "openfoam;
 # cmake --install and cpack -G DEB: the installed diefill finds its scripts without the source tree.
 add_test(NAME e2e.install COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
 set_tests_properties(e2e.install PROPERTIES LABELS "e2e" TIMEOUT 300)
+
+# compare on snapped slanted-wall meshes, 2D and 3D: the CFD's masses and coverage are the mesh's.
+add_test(NAME e2e.slanted_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slanted_compare_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
+set_tests_properties(e2e.slanted_compare PROPERTIES COST 90 LABELS "openfoam;e2e" TIMEOUT 600 SKIP_RETURN_CODE 77)
