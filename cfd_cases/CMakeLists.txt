@@ -11,6 +11,7 @@ add_library(diefill_cfd_cases
   models/mixing.cpp
   kinetic_closures.cpp
   start_fill.cpp
+  start_refit.cpp
   case_writer.cpp
   runner.cpp
   powder_motion.cpp

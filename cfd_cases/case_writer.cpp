@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
+#include "cfd_cases/start_refit.hpp"
 #include "geometry/study_file.hpp"
 #include "io/atomic_write.hpp"
 #include "io/output_folder.hpp"
@@ -272,6 +273,8 @@ CaseInfo write_case(const Study& study, const std::string& model_name, const fs:
                          {"two_d", mesh.two_d},
                          {"geometry", case_geometry(study)}};
   if (snapped) j["mesh"] = "snappyHexMesh";  // absent: blockMesh (and so in every case written before)
+  // A snapped mesh's start column is refitted on its cells once it is made (start_refit.hpp).
+  if (snapped && setup.start_solid_fraction > 0.0 && !study.cfd.fill_region) j["start_fill"] = start_fill_record(start, setup);
   j["constants"] = model_constants(study, model_name);
   io::write_file_atomically(case_dir / kCaseFile, j.dump(2) + "\n");
   return info;

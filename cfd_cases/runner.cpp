@@ -1,6 +1,7 @@
 #include "cfd_cases/runner.hpp"
 
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/prctl.h>
@@ -18,6 +19,7 @@
 #include "cfd_cases/mesh_check.hpp"
 #include "cfd_cases/resources.hpp"
 #include "cfd_cases/snappy_mesh.hpp"
+#include "cfd_cases/start_refit.hpp"
 #include "io/atomic_write.hpp"
 #include "io/duration_text.hpp"
 #include "io/stop_request.hpp"
@@ -364,6 +366,25 @@ void copy_folder(const fs::path& from, const fs::path& to) {
 
 }  // namespace
 
+namespace {
+
+// The start column of a snapped case refitted on the mesh's cells, what was
+// done written to log.startFill (start_refit.hpp). Cases written before the
+// record existed are left as they are.
+void refit_snapped_start(const CaseInfo& info) {
+  std::ifstream in(info.dir / "diefill-case.json");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.contains("start_fill")) return;
+  try {
+    const StartRefit refit = refit_start_fill(info.dir, info.thickness, j["start_fill"]);
+    io::write_file_atomically(info.dir / "log.startFill", refit.message + "\n");
+  } catch (const std::exception& e) {
+    throw CfdRunError(fmt::format("cannot refit the start fill of {} on its snapped mesh: {}", info.dir.string(), e.what()));
+  }
+}
+
+}  // namespace
+
 RunSummary run_case(const CaseInfo& info, const RunOptions& options) {
   // Before blockMesh: a case too big for the machine is refused, not swapped or killed midway.
   check_case_memory(info.cells, info.processors, fmt::format("the {} case in {}", info.model, info.dir.string()));
@@ -419,8 +440,10 @@ RunSummary run_case(const CaseInfo& info, const RunOptions& options) {
                                   (info.dir / "log.checkMesh").string()));
   }
   copy_folder(info.dir / "0.orig", info.dir / "0");  // the tutorials' restore0Dir
-  step({"setFields"}, "setFields");
+  // 0/C and 0/V first: a snapped mesh's start fill is refitted on its cells before setFields.
   step({"postProcess", "-funcs", "(writeCellCentres writeCellVolumes)", "-time", "0"}, "postProcess");
+  if (snapped) refit_snapped_start(info);
+  step({"setFields"}, "setFields");
 
   SolverProgress progress;
   refuse_stop_request(info, info.solver);

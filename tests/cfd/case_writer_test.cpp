@@ -21,6 +21,8 @@
 #include "cfd_cases/models.hpp"
 #include "cfd_cases/powder_motion.hpp"
 #include "cfd_cases/runner.hpp"
+#include "cfd_cases/snappy_mesh.hpp"
+#include "cfd_cases/start_refit.hpp"
 #include "cfd_cases/templates.hpp"
 #include "cfd_test_support.hpp"
 #include "dem/generation.hpp"
@@ -488,6 +490,83 @@ TEST(SnappyCase, BackgroundCoversTheDieByACellAndLocationInMeshIsInside) {
                            0.5 * (m.cells_inside.y_breaks[b.j] + m.cells_inside.y_breaks[b.j + 1]));
     EXPECT_TRUE(s.die.outline.contains(c));
   }
+}
+
+// 0/C and 0/V of a mesh of the snappy plan's background cells (each cell its
+// box, one cell thick), the cells whose centre lies in `grow` given `factor`
+// times their volume: a snapped mesh whose cut cells differ from their boxes.
+void write_plan_mesh_fields(const fs::path& dir, const SnappyMesh& m, const geometry::Box& grow, double factor) {
+  fs::create_directories(dir / "0");
+  std::string c = "internalField nonuniform List<vector> ", v = "internalField nonuniform List<scalar> ";
+  std::string cs, vs;
+  const double dz = m.z_max - m.z_min;
+  for (const BlockMesh::Block& b : m.cells_inside.blocks) {
+    const double x0 = m.x_faces[b.i], x1 = m.x_faces[b.i + 1], y0 = m.y_faces[b.j], y1 = m.y_faces[b.j + 1];
+    const double x = 0.5 * (x0 + x1), y = 0.5 * (y0 + y1);
+    const bool grown = x >= grow.min.x() && x <= grow.max.x() && y >= grow.min.y() && y <= grow.max.y();
+    cs += fmt::format("({} {} {})\n", x, y, 0.5 * dz);
+    vs += fmt::format("{}\n", (x1 - x0) * (y1 - y0) * dz * (grown ? factor : 1.0));
+  }
+  const size_t n = m.cells_inside.blocks.size();
+  std::ofstream(dir / "0" / "C") << c << n << "\n(\n" << cs << ")\n;\n";
+  std::ofstream(dir / "0" / "V") << v << n << "\n(\n" << vs << ")\n;\n";
+}
+
+TEST(StartRefit, ThePartialRowsShareFillsThePlannedSolidOnTheMeshsCells) {
+  // tapered-die's kinetic start column on a mesh whose partial-row cells are
+  // 10 % larger than their boxes: the full rows hold what they did, so the
+  // partial row's share becomes the planned one / 1.1 and setFieldsDict's
+  // values for that row (alpha.particles and alpha.air) follow; the solid on
+  // the mesh is then the planned solid area (to round-off). A mesh whose
+  // partial row is a tenth of its boxes would need a share over 1: kept.
+  const fs::path dir = fs::temp_directory_path() / "diefill-start-refit-test";
+  fs::remove_all(dir);
+  const Study s = study("tapered-die");
+  const CaseInfo info = write_case(s, "kinetic", dir / "case");
+  const nlohmann::json j = nlohmann::json::parse(read(info.dir / "diefill-case.json"));
+  ASSERT_TRUE(j.contains("start_fill"));
+  const nlohmann::json& record = j["start_fill"];
+  const nlohmann::json* partial = nullptr;
+  for (const auto& row : record["rows"]) {
+    if (row["share"].get<double>() < 1.0) partial = &row;
+  }
+  ASSERT_NE(partial, nullptr);
+  const std::vector<double> b = (*partial)["box"].get<std::vector<double>>();
+  const double planned = (*partial)["share"].get<double>();
+  const SnappyMesh m = plan_snappy_mesh(s.die.outline, s.cfd.cell_size, 0.0);
+  const std::string before = read(info.dir / "system/setFieldsDict");
+
+  write_plan_mesh_fields(info.dir, m, {{b[0], b[1]}, {b[2], b[3]}}, 1.1);
+  const StartRefit refit = refit_start_fill(info.dir, info.thickness, record);
+  EXPECT_TRUE(refit.changed) << refit.message;
+  EXPECT_NEAR(refit.share, planned / 1.1, 1e-12);
+  EXPECT_NEAR(refit.solid_area_after, record["solid_area"].get<double>(), 1e-12 * refit.solid_area_after);
+  EXPECT_GT(refit.solid_area_before, refit.solid_area_after);
+  const std::string after = read(info.dir / "system/setFieldsDict");
+  for (const auto& v : record["values"]) {
+    const double full = v["full"].get<double>(), empty = v["empty"].get<double>();
+    const std::string line = fmt::format("volScalarFieldValue {} {}", v["field"].get<std::string>(),
+                                         empty + refit.share * (full - empty));
+    EXPECT_NE(after.find(line), std::string::npos) << line << "\n" << after;
+  }
+  EXPECT_EQ(record["values"].size(), 2u);  // alpha.particles and alpha.air
+
+  // Cells that hold the planned areas exactly: nothing to change.
+  fs::remove_all(dir);
+  const CaseInfo again = write_case(s, "kinetic", dir / "case");
+  write_plan_mesh_fields(again.dir, m, {{b[0], b[1]}, {b[2], b[3]}}, 1.0);
+  EXPECT_FALSE(refit_start_fill(again.dir, again.thickness, record).changed);
+  EXPECT_EQ(read(again.dir / "system/setFieldsDict"), before);
+  // A partial row a tenth of its boxes: the share it would need is over 1, kept, and said why.
+  write_plan_mesh_fields(again.dir, m, {{b[0], b[1]}, {b[2], b[3]}}, 0.1);
+  const StartRefit kept = refit_start_fill(again.dir, again.thickness, record);
+  EXPECT_FALSE(kept.changed);
+  EXPECT_NE(kept.message.find("outside (0, 1]"), std::string::npos) << kept.message;
+  EXPECT_EQ(read(again.dir / "system/setFieldsDict"), before);
+  // A rectilinear die's case has no record: blockMesh's cells are the plan's.
+  EXPECT_FALSE(nlohmann::json::parse(read(write_case(study("ci-small"), "kinetic", dir / "box").dir / "diefill-case.json"))
+                   .contains("start_fill"));
+  fs::remove_all(dir);
 }
 
 TEST(MeshCheck, FailedChecksAreQuotedFromTheLog) {

@@ -68,9 +68,11 @@ for name, models, depth in (("slanted2d", ("interfoam", "kinetic"), 0.0), ("slan
         for key, expected in (("start", frame_mass(frames[0])), ("in_die", frame_mass(frames[-1]))):
             if abs(m["mass"]["dem"][key] / expected - 1) > 1e-12:
                 failures.append(f"{name}/{model}: mass.dem.{key} {m['mass']['dem'][key]} against {expected}")
-        # Same powder: the mesh's start within 0.5 % of the DEM's (kinetic's expanded column
-        # reaches the snapped cells: +0.28 % measured in 2D).
-        if abs(m["mass"]["cfd"]["start"] / m["mass"]["dem"]["start"] - 1) > 5e-3:
+        # Same powder: the start column refitted on the snapped cells (log.startFill) holds the
+        # DEM's mass to 1e-6 (VTK's float read; before the refit kinetic's held 0.28 % more).
+        if not (case / "log.startFill").exists():
+            failures.append(f"{name}/{model}: no log.startFill")
+        if abs(m["mass"]["cfd"]["start"] / m["mass"]["dem"]["start"] - 1) > 1e-6:
             failures.append(f"{name}/{model}: CFD starts with {m['mass']['cfd']['start']}, DEM {m['mass']['dem']['start']}")
         mesh = m["mesh"]
         if abs(mesh["area_error"]) > 1e-3 or mesh["covered_share"] < 0.999 or m["fill_shape"]["uncovered_share"] != 0:
