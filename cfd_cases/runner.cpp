@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <optional>
@@ -374,10 +375,18 @@ namespace {
 void refit_snapped_start(const CaseInfo& info) {
   std::ifstream in(info.dir / "diefill-case.json");
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.contains("start_fill")) return;
+  if (j.is_discarded()) {
+    throw CfdRunError(fmt::format("{}: diefill-case.json cannot be read; write the case again (`diefill cfd`).",
+                                  info.dir.string()));
+  }
+  if (!j.contains("start_fill")) return;
   try {
     const StartRefit refit = refit_start_fill(info.dir, info.thickness, j["start_fill"]);
     io::write_file_atomically(info.dir / "log.startFill", refit.message + "\n");
+    // Not refitted and not as planned: the case starts with another mass than the DEM's.
+    if (!refit.changed && std::abs(refit.solid_area_before / refit.planned_solid_area - 1.0) > 1e-9) {
+      std::fprintf(stderr, "diefill: warning: %s: %s\n", info.dir.string().c_str(), refit.message.c_str());
+    }
   } catch (const std::exception& e) {
     throw CfdRunError(fmt::format("cannot refit the start fill of {} on its snapped mesh: {}", info.dir.string(), e.what()));
   }

@@ -71,10 +71,14 @@ StartRefit refit_start_fill(const fs::path& case_dir, double thickness, const nl
   }
   refit.solid_area_after = refit.solid_area_before;
   if (partial_rows != 1 || !(partial_area > 0.0)) {
-    refit.message = fmt::format(
-        "start fill kept as planned: {} rows hold a share of the start fraction (the refit "
-        "needs one); the mesh holds {:.6g} m^2 of solid for {:.6g} planned.",
-        partial_rows, refit.solid_area_before, refit.planned_solid_area);
+    const std::string why = partial_rows != 1 ? fmt::format(
+                                                    "{} rows hold a share of the start fraction (the refit "
+                                                    "needs one)",
+                                                    partial_rows)
+                                              : std::string("no mesh cell has its centre in the partial row's box");
+    refit.message =
+        fmt::format("start fill kept as planned: {}; the mesh holds {:.6g} m^2 of solid for {:.6g} planned.", why,
+                    refit.solid_area_before, refit.planned_solid_area);
     return refit;
   }
   const double share = (refit.planned_solid_area - full) / (partial_area * fraction);
@@ -94,8 +98,11 @@ StartRefit refit_start_fill(const fs::path& case_dir, double thickness, const nl
     return refit;
   }
   // The partial row's boxToCell entry, found by its box as start_regions writes it.
-  const fs::path dict = case_dir / "system" / "setFieldsDict";
-  std::string text = read_text(dict);
+  // Refitted from the dictionary as written (kept beside it), so a case run again refits the same way.
+  const fs::path dict = case_dir / "system" / "setFieldsDict",
+                 planned_dict = case_dir / "system" / "setFieldsDict.planned";
+  std::string text = read_text(fs::exists(planned_dict) ? planned_dict : dict);
+  const std::string as_planned = text;
   const std::vector<double> b = partial->at("box").get<std::vector<double>>();
   const std::string box = fmt::format("box ({} {} -1e3) ({} {} 1e3);", dict_number(b[0]), dict_number(b[1]),
                                       dict_number(b[2]), dict_number(b[3]));
@@ -124,6 +131,15 @@ StartRefit refit_start_fill(const fs::path& case_dir, double thickness, const nl
         fmt::format("volScalarFieldValue {} {}", field, dict_number(empty_value + share * (full_value - empty_value))));
   }
   text.replace(at, end - at, entry);
+  // The entry's comment: the share it now holds.
+  const std::string comment = fmt::format("1 row(s), {:.6g} of the start fraction", refit.planned_share);
+  const size_t comment_at = text.rfind(comment, at);
+  if (comment_at != std::string::npos) {
+    text.replace(comment_at, comment.size(),
+                 fmt::format("1 row(s), {:.6g} of the start fraction (refitted on the mesh's cells, planned {:.6g})",
+                             share, refit.planned_share));
+  }
+  if (!fs::exists(planned_dict)) io::write_file_atomically(planned_dict, as_planned);
   io::write_file_atomically(dict, text);
   refit.changed = true;
   refit.share = share;

@@ -2,7 +2,7 @@
 // The start fill of a snapped mesh, refitted on the mesh's own cells. The
 // start column is planned on the background cells' boxes (start_fill.hpp), but
 // a snapped cell cut by a slanted wall has its own volume (tapered-die: two
-// cells of the kinetic column's top row are 1.34e-6 m^3 against 9.7e-7 for
+// cells of the kinetic column's bottom (partial) row are 1.34e-6 m^3 against 9.7e-7 for
 // their boxes, so the mesh held 0.28 % more powder than the DEM). Once the
 // mesh is made, the runner measures each start row's cells (those whose centre
 // lies in the row's box: what setFields' boxToCell selects, from 0/C and 0/V)
@@ -33,7 +33,8 @@ struct StartRefit {
 };
 
 // Rewrites system/setFieldsDict of the case at `case_dir` (its 0/C and 0/V
-// written) so that its partial row's share fills the planned solid area on
+// written; the dictionary as written is kept as setFieldsDict.planned, which
+// a second refit starts from) so that its partial row's share fills the planned solid area on
 // the mesh's cells; `thickness` is the case's (0/V over it is area). Leaves
 // the file as it is, saying why, where the refit share would leave (0, 1].
 // Throws std::runtime_error naming the file it cannot read or match.

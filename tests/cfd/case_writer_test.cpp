@@ -14,6 +14,8 @@
 #include <set>
 #include <sstream>
 
+#include <unistd.h>
+
 #include "cfd_cases/block_mesh.hpp"
 #include "cfd_cases/case_writer.hpp"
 #include "cfd_cases/field_file.hpp"
@@ -519,7 +521,7 @@ TEST(StartRefit, ThePartialRowsShareFillsThePlannedSolidOnTheMeshsCells) {
   // values for that row (alpha.particles and alpha.air) follow; the solid on
   // the mesh is then the planned solid area (to round-off). A mesh whose
   // partial row is a tenth of its boxes would need a share over 1: kept.
-  const fs::path dir = fs::temp_directory_path() / "diefill-start-refit-test";
+  const fs::path dir = fs::temp_directory_path() / ("diefill-start-refit-test-" + std::to_string(::getpid()));
   fs::remove_all(dir);
   const Study s = study("tapered-die");
   const CaseInfo info = write_case(s, "kinetic", dir / "case");
@@ -550,6 +552,12 @@ TEST(StartRefit, ThePartialRowsShareFillsThePlannedSolidOnTheMeshsCells) {
     EXPECT_NE(after.find(line), std::string::npos) << line << "\n" << after;
   }
   EXPECT_EQ(record["values"].size(), 2u);  // alpha.particles and alpha.air
+  EXPECT_NE(after.find("(refitted on the mesh's cells"), std::string::npos) << after;
+  // Run again (a case run twice): refitted from the dictionary as written, to the same text.
+  const StartRefit twice = refit_start_fill(info.dir, info.thickness, record);
+  EXPECT_TRUE(twice.changed) << twice.message;
+  EXPECT_EQ(read(info.dir / "system/setFieldsDict"), after);
+  EXPECT_EQ(read(info.dir / "system/setFieldsDict.planned"), before);
 
   // Cells that hold the planned areas exactly: nothing to change.
   fs::remove_all(dir);

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # compare on snapped meshes (tapered-die's slanted walls), in 2D (both powder
-# models) and in 3D between front and back walls (interfoam): metrics.json's
+# models) and in 3D between front and back walls (both, to 0.3 s): metrics.json's
 # CFD masses are the mesh's own, sum of alpha x V x density read here from the
 # case's files (to 1e-6: VTK reads the fields as floats), per metre of
 # thickness in 2D and in kg in 3D (the depth factor); the DEM's are its first
@@ -28,7 +28,7 @@ run() {  # NAME MODELS... : dem, cfd, compare for the study named NAME, with the
   done
 }
 extra=(); run slanted2d interfoam kinetic || finish slanted_compare
-extra=(--set die.depth=0.02); run slanted3d interfoam || finish slanted_compare
+extra=(--set die.depth=0.02 --set cfd.end_time=0.3); run slanted3d interfoam kinetic || finish slanted_compare
 /usr/bin/python3 - <<'PY' || fail "metrics.json on snapped meshes"
 import json, re
 from pathlib import Path
@@ -46,7 +46,7 @@ def frame_mass(path):
         return float(f["particles/mass"][:].sum())
 
 failures = []
-for name, models, depth in (("slanted2d", ("interfoam", "kinetic"), 0.0), ("slanted3d", ("interfoam",), 0.02)):
+for name, models, depth in (("slanted2d", ("interfoam", "kinetic"), 0.0), ("slanted3d", ("interfoam", "kinetic"), 0.02)):
     out = Path("out") / name
     frames = sorted((out / "dem" / "frames").glob("frame_*.h5"))
     for model in models:
@@ -70,8 +70,11 @@ for name, models, depth in (("slanted2d", ("interfoam", "kinetic"), 0.0), ("slan
                 failures.append(f"{name}/{model}: mass.dem.{key} {m['mass']['dem'][key]} against {expected}")
         # Same powder: the start column refitted on the snapped cells (log.startFill) holds the
         # DEM's mass to 1e-6 (VTK's float read; before the refit kinetic's held 0.28 % more).
-        if not (case / "log.startFill").exists():
-            failures.append(f"{name}/{model}: no log.startFill")
+        log = (case / "log.startFill").read_text() if (case / "log.startFill").exists() else ""
+        # kinetic's partial row has cut cells (its share changes); interfoam's column has none.
+        expected_log = "start fill refitted" if model == "kinetic" else "start fill as planned"
+        if not log.startswith(expected_log):
+            failures.append(f"{name}/{model}: log.startFill is {log!r}, expected {expected_log!r}")
         if abs(m["mass"]["cfd"]["start"] / m["mass"]["dem"]["start"] - 1) > 1e-6:
             failures.append(f"{name}/{model}: CFD starts with {m['mass']['cfd']['start']}, DEM {m['mass']['dem']['start']}")
         mesh = m["mesh"]
