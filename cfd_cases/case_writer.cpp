@@ -33,8 +33,6 @@ nlohmann::json model_constants(const Study& study, const std::string& model) {
   return j;
 }
 
-std::string number(double v) { return fmt::format("{}", v); }
-
 std::string foam_header(const std::string& cls, const std::string& location, const std::string& object,
                         const Study& study, const std::string& model) {
   return fmt::format(
@@ -92,13 +90,13 @@ std::string start_regions(const ModelSetup& setup, const StartFill& start) {
     const Box& bottom = start.rows[end - 1].box;
     std::vector<std::string> values;
     for (const StartValue& sv : setup.start_values) {
-      values.push_back(fmt::format("volScalarFieldValue {} {}", sv.field, number(sv.at(start.rows[k].share))));
+      values.push_back(fmt::format("volScalarFieldValue {} {}", sv.field, exact_number(sv.at(start.rows[k].share))));
     }
     out += fmt::format(
         "    boxToCell  // {} row(s), {:.6g} of the start fraction\n    {{\n"
         "        box ({} {} -1e3) ({} {} 1e3);\n        fieldValues\n        (\n{}\n        );\n    }}\n",
-        end - k, start.rows[k].share, number(top.min.x()), number(bottom.min.y()), number(top.max.x()),
-        number(top.max.y()), indented(values, 12));
+        end - k, start.rows[k].share, exact_number(top.min.x()), exact_number(bottom.min.y()), exact_number(top.max.x()),
+        exact_number(top.max.y()), indented(values, 12));
     k = end;
   }
   if (!out.empty()) out.pop_back();
@@ -121,7 +119,7 @@ std::string rest_control(double after, double speed) {
       "                fields          (weightedVolAverage(powderSpeed2Mean));\n                mode            minimum;\n"
       "                value           {};  // cfd.rest_speed^2, (m/s)^2\n            }}\n        }}\n"
       "        satisfiedAction end;\n    }}",
-      number(after), number(speed * speed));
+      exact_number(after), exact_number(speed * speed));
 }
 
 }  // namespace
@@ -164,21 +162,21 @@ CaseInfo write_case(const Study& study, const std::string& model_name, const fs:
   v["study_name"] = study.name;
   v["model"] = model.name;
   v["solver"] = model.solver;
-  v["end_time"] = number(setup.end_time);
-  v["write_interval"] = number(setup.write_interval);
+  v["end_time"] = exact_number(setup.end_time);
+  v["write_interval"] = exact_number(setup.write_interval);
   const bool fixed_step = study.cfd.time_step > 0.0;
   v["adjust_time_step"] = fixed_step ? "no" : "yes";
   // Adaptive: start small, the solver grows the step to maxCo.
-  v["delta_t"] = number(fixed_step ? study.cfd.time_step : std::min(1e-4, setup.end_time / 1000.0));
-  v["max_co"] = number(setup.max_courant);
-  v["max_delta_t"] = number(setup.max_delta_t);
+  v["delta_t"] = exact_number(fixed_step ? study.cfd.time_step : std::min(1e-4, setup.end_time / 1000.0));
+  v["max_co"] = exact_number(setup.max_courant);
+  v["max_delta_t"] = exact_number(setup.max_delta_t);
   v["write_control"] = fixed_step ? "runTime" : "adjustable";
   v["np"] = std::to_string(options.processors);
   const StartFill start = plan_start(study, setup, mesh, options.powder_solid_area);
   v["start_regions"] = start_regions(setup, start);
   v["powder_field"] = model.powder_field;
   v["powder_velocity"] = model.powder_velocity;
-  v["rest_window"] = number(study.cfd.rest_window);
+  v["rest_window"] = exact_number(study.cfd.rest_window);
   // A powder model stops at rest; the heavy gas runs its whole time, as in the thesis.
   const bool stop_at_rest = study.cfd.stop_at_rest && setup.start_solid_fraction > 0.0;
   const double rest_after = study.cfd.rest_after ? *study.cfd.rest_after : default_rest_after(study, start);

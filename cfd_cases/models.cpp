@@ -10,6 +10,8 @@ namespace diefill::cfd {
 
 std::string case_number(double v) { return fmt::format("{:.12g}", v); }
 
+std::string exact_number(double v) { return fmt::format("{}", v); }
+
 std::vector<UsedConstant> used_constants(const Study& study, const std::string& model) {
   return find_model(model).constants(study);
 }

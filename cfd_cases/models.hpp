@@ -76,6 +76,10 @@ const std::vector<Model>& models();
 // A number as a case's dictionaries take it: 12 digits, exact for what a
 // study states, without the tail of a sum (0.009000000000000001).
 std::string case_number(double v);
+// The shortest text that reads back as the same double: the case writer's
+// numbers (setFieldsDict's start column among them), which the start refit
+// (start_refit.hpp) finds again by their text.
+std::string exact_number(double v);
 
 // The constants of `model` (Model::constants), pointing into `study`.
 std::vector<UsedConstant> used_constants(const Study& study, const std::string& model);

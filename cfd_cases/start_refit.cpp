@@ -27,9 +27,6 @@ nlohmann::json start_fill_record(const StartFill& start, const ModelSetup& setup
 
 namespace {
 
-// As the case writer writes numbers into setFieldsDict: the shortest text that reads back the same double.
-std::string dict_number(double v) { return fmt::format("{}", v); }
-
 std::string read_text(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw std::runtime_error(fmt::format("cannot read {}.", file.string()));
@@ -104,8 +101,8 @@ StartRefit refit_start_fill(const fs::path& case_dir, double thickness, const nl
   std::string text = read_text(fs::exists(planned_dict) ? planned_dict : dict);
   const std::string as_planned = text;
   const std::vector<double> b = partial->at("box").get<std::vector<double>>();
-  const std::string box = fmt::format("box ({} {} -1e3) ({} {} 1e3);", dict_number(b[0]), dict_number(b[1]),
-                                      dict_number(b[2]), dict_number(b[3]));
+  const std::string box = fmt::format("box ({} {} -1e3) ({} {} 1e3);", exact_number(b[0]), exact_number(b[1]),
+                                      exact_number(b[2]), exact_number(b[3]));
   const size_t at = text.find(box);
   const size_t end = at == std::string::npos ? at : text.find(");", text.find("fieldValues", at));
   if (at == std::string::npos || end == std::string::npos) {
@@ -120,7 +117,7 @@ StartRefit refit_start_fill(const fs::path& case_dir, double thickness, const nl
     const std::string field = v.at("field").get<std::string>();
     const std::string old_line =
         fmt::format("volScalarFieldValue {} {}", field,
-                    dict_number(empty_value + refit.planned_share * (full_value - empty_value)));
+                    exact_number(empty_value + refit.planned_share * (full_value - empty_value)));
     const size_t line = entry.find(old_line);
     if (line == std::string::npos) {
       throw std::runtime_error(fmt::format(
@@ -128,7 +125,7 @@ StartRefit refit_start_fill(const fs::path& case_dir, double thickness, const nl
     }
     entry.replace(
         line, old_line.size(),
-        fmt::format("volScalarFieldValue {} {}", field, dict_number(empty_value + share * (full_value - empty_value))));
+        fmt::format("volScalarFieldValue {} {}", field, exact_number(empty_value + share * (full_value - empty_value))));
   }
   text.replace(at, end - at, entry);
   // The entry's comment: the share it now holds.

@@ -29,17 +29,13 @@ run() {  # NAME MODELS... : dem, cfd, compare for the study named NAME, with the
 }
 extra=(); run slanted2d interfoam kinetic || finish slanted_compare
 extra=(--set die.depth=0.02 --set cfd.end_time=0.3); run slanted3d interfoam kinetic || finish slanted_compare
-/usr/bin/python3 - <<'PY' || fail "metrics.json on snapped meshes"
-import json, re
+DIEFILL_TEST_LIB="$source_dir/tests/lib" /usr/bin/python3 - <<'PY' || fail "metrics.json on snapped meshes"
+import json, os, re, sys
 from pathlib import Path
 import h5py
 
-def foam_field(path):
-    """The internal field of an ASCII OpenFOAM volScalarField (nonuniform list)."""
-    text = path.read_text()
-    body = text[text.index("internalField"):]
-    count = int(re.search(r"List<scalar>\s*(\d+)", body).group(1))
-    return [float(v) for v in body[body.index("(") + 1:].split(None, count)[:count]]
+sys.path.insert(0, os.environ["DIEFILL_TEST_LIB"])
+from foam_field import foam_field
 
 def frame_mass(path):
     with h5py.File(path, "r") as f:

@@ -14,8 +14,8 @@ cd "$work" || exit 1
 "$diefill" study "$source_dir/studies/ci-small.toml" --set dem.replicates=2 --quiet >"$work/first.log" 2>&1 || { cat "$work/first.log"; echo "FAIL: the study failed"; exit 1; }
 grep -q "Report: out/ci-small/report/index.html" "$work/first.log" || { echo "FAIL: no report path printed"; exit 1; }
 
-/usr/bin/python3 - "$work/out/ci-small" <<'PY' || exit 1
-import json, math, re, sys
+DIEFILL_TEST_LIB="$source_dir/tests/lib" /usr/bin/python3 - "$work/out/ci-small" <<'PY' || exit 1
+import json, math, os, re, sys
 from html.parser import HTMLParser
 from pathlib import Path
 import matplotlib.image as image
@@ -38,13 +38,8 @@ def walk(value, where):
 import tomllib
 import h5py
 
-def foam_field(path):
-    """The internal field of an ASCII OpenFOAM volScalarField (nonuniform list)."""
-    text = path.read_text()
-    body = text[text.index("internalField"):]
-    count = int(re.search(r"List<scalar>\s*(\d+)", body).group(1))
-    values = body[body.index("(") + 1:].split(None, count)[:count]
-    return [float(v) for v in values]
+sys.path.insert(0, os.environ["DIEFILL_TEST_LIB"])
+from foam_field import foam_field
 
 study = tomllib.loads((out / "study.toml").read_text())
 models = study["cfd"]["models"]
