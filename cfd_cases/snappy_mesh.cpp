@@ -10,6 +10,7 @@
 #include <stdexcept>
 
 #include "geometry/segment.hpp"
+#include "geometry/surface_stl.hpp"
 
 namespace diefill::cfd {
 
@@ -156,31 +157,9 @@ std::string die_surface_stl(const geometry::Outline& outline, const SnappyMesh& 
   // extruded 3D mesh in ParaView): the surface cuts the snapped slab in x-y
   // only, and the front and back come from the background box.
   const double dz = mesh.slab_thickness();
-  const double z0 = mesh.z_min - dz, z1 = mesh.z_max + dz;
   std::string out;
   for (geometry::EdgeKind kind : mesh.surface_kinds) {
-    const char* name = patch_name(kind);
-    out += fmt::format("solid {}\n", name);
-    for (const geometry::Edge& e : outline.edges()) {
-      if (e.kind != kind) continue;
-      const geometry::Vec2 n = -e.inward_normal;
-      const Eigen::Vector3d a0(e.a.x(), e.a.y(), z0), b0(e.b.x(), e.b.y(), z0), b1(e.b.x(), e.b.y(), z1),
-          a1(e.a.x(), e.a.y(), z1);
-      // Two triangles per edge, counter-clockwise seen from outside the die:
-      // (a0, b0, b1) has the normal (t.y, -t.x, 0) for t = b - a, outward or not.
-      const geometry::Vec2 t = e.b - e.a;
-      const bool outward = t.y() * n.x() - t.x() * n.y() > 0.0;
-      for (const auto& tri : {std::array<Eigen::Vector3d, 3>{a0, b0, b1}, std::array<Eigen::Vector3d, 3>{a0, b1, a1}}) {
-        const Eigen::Vector3d& p = tri[0];
-        const Eigen::Vector3d& q = outward ? tri[1] : tri[2];
-        const Eigen::Vector3d& r = outward ? tri[2] : tri[1];
-        out += fmt::format(
-            "  facet normal {} {} 0\n    outer loop\n      vertex {} {} {}\n      vertex {} {} {}\n"
-            "      vertex {} {} {}\n    endloop\n  endfacet\n",
-            n.x(), n.y(), p.x(), p.y(), p.z(), q.x(), q.y(), q.z(), r.x(), r.y(), r.z());
-      }
-    }
-    out += fmt::format("endsolid {}\n", name);
+    out += geometry::extruded_edges_stl(outline, {kind}, patch_name(kind), mesh.z_min - dz, mesh.z_max + dz);
   }
   return out;
 }

@@ -1,6 +1,8 @@
 # The study handed to other DEM engines (LAMMPS, LIGGGHTS) and their results read back.
 add_library(diefill_engines
   manifest.cpp
+  engine_study.cpp
+  lammps_blocks.cpp
   dump_commands.cpp
 )
 add_library(diefill::engines ALIAS diefill_engines)

@@ -9,8 +9,8 @@ namespace diefill::engines {
 
 struct DumpRequest {
   int dimension = 2;
-  long every = 1;                      // steps between dumps
-  std::string folder = "dump";         // relative to the deck's folder
+  long every = 1;                       // steps between dumps
+  std::string folder = "dump";          // relative to the deck's folder
   std::vector<std::string> wall_fixes;  // the deck's wall fix ids (their contacts, where the engine gives them)
 };
 

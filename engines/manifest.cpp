@@ -67,7 +67,8 @@ ExportManifest read_manifest(const std::filesystem::path& file) {
     m.steps = need("steps").get<long>();
     m.particles = need("particles").get<int>();
     m.dump_folder = need("dump_folder").get<std::string>();
-    for (const auto& w : need("walls")) m.walls.push_back({w.at("id").get<std::string>(), w.at("edges").get<std::vector<int>>()});
+    for (const auto& w : need("walls"))
+      m.walls.push_back({w.at("id").get<std::string>(), w.at("edges").get<std::vector<int>>()});
     m.differences = need("differences").get<std::vector<std::string>>();
     m.study_text = need("study_text").get<std::string>();
     m.study_resolved = need("study_resolved").get<std::string>();

@@ -30,11 +30,11 @@ struct ExportManifest {
   std::string study_text;      // the study file and its overrides, as loaded
   std::string study_resolved;  // to_toml of the study: every key's value
   int dimension = 2;
-  double depth = 0.0;          // 3D: the die's depth (m); 0 in 2D
-  bool periodic_z = false;     // 3D: the die repeats along z
-  double time_step = 0.0;      // s
-  long dump_every = 0;         // steps between dumps
-  long steps = 0;              // steps the deck runs
+  double depth = 0.0;       // 3D: the die's depth (m); 0 in 2D
+  bool periodic_z = false;  // 3D: the die repeats along z
+  double time_step = 0.0;   // s
+  long dump_every = 0;      // steps between dumps
+  long steps = 0;           // steps the deck runs
   int particles = 0;
   std::string dump_folder = "dump";
   std::vector<WallFix> walls;

@@ -18,6 +18,7 @@ add_library(diefill_geometry
   svg_outline.cpp
   svg_path_data.cpp
   svg.cpp
+  surface_stl.cpp
 )
 add_library(diefill::geometry ALIAS diefill_geometry)
 target_include_directories(diefill_geometry PUBLIC ${PROJECT_SOURCE_DIR})

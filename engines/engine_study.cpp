@@ -1,0 +1,157 @@
+#include "engines/engine_study.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <variant>
+
+#include "dem/generation.hpp"
+#include "dem/laws/hertz_mindlin_law.hpp"
+#include "dem/laws/hertz_restitution.hpp"
+#include "dem/laws/linear_law.hpp"
+
+namespace diefill::engines {
+namespace {
+
+// The die's open edges must lie on its bounding box: there, and only there,
+// LAMMPS and LIGGGHTS lose a particle that leaves (a non-periodic box face).
+void check_open_edges(const Study& study, Engine engine) {
+  const geometry::Box box = study.die.outline.bounding_box();
+  for (const geometry::Edge& e : study.die.outline.edges()) {
+    if (e.kind != geometry::EdgeKind::atmosphere) continue;
+    const bool on_box =
+        (e.a.x() == box.min.x() && e.b.x() == box.min.x()) || (e.a.x() == box.max.x() && e.b.x() == box.max.x()) ||
+        (e.a.y() == box.min.y() && e.b.y() == box.min.y()) || (e.a.y() == box.max.y() && e.b.y() == box.max.y());
+    if (!on_box) {
+      throw std::runtime_error(fmt::format(
+          "{}: open edge {} ({:g}, {:g})-({:g}, {:g}) of die.outline does not lie on the die's bounding box; {} "
+          "removes a particle only where it leaves the simulation box, so an open edge inside it cannot be "
+          "exported (make it a wall, or move it onto the outline's outer boundary).",
+          study.name, e.index, e.a.x(), e.a.y(), e.b.x(), e.b.y(), engine_name(engine)));
+    }
+  }
+}
+
+void refuse_what_no_engine_runs(const Study& study, Engine engine) {
+  const std::string to = engine_name(engine);
+  if (std::holds_alternative<LocalDamping>(study.powder.damping.model)) {
+    throw std::runtime_error(study.name +
+                             ": powder.damping.model = \"local\" (PFC's local damping) has no equivalent in " + to +
+                             ", whose damping acts in the contacts: export the study with powder.damping.model = "
+                             "\"viscous\" (a normal dashpot set from powder.damping.restitution).");
+  }
+  if (study.die.motion.moves() || !study.dem.walls.empty()) {
+    throw std::runtime_error(study.name + ": " + (study.die.motion.moves() ? "die.motion" : "[dem.walls]") +
+                             ": moving walls are not exported yet; export a study whose walls stand still.");
+  }
+  if (!(study.dem.end.time > 0.0)) {
+    throw std::runtime_error(study.name + ": dem.end.time is not set: " + to +
+                             " runs a fixed number of steps, so the export needs an end time (DieFill's "
+                             "equilibrium stop has no equivalent there); set dem.end.time.");
+  }
+  check_open_edges(study, engine);
+}
+
+template <int dim>
+void add_particles(const dem::Particles<dim>& p, EngineStudy& out) {
+  out.min_mass = std::numeric_limits<double>::infinity();
+  out.radius_min = std::numeric_limits<double>::infinity();
+  out.radius_max = 0.0;
+  for (std::size_t k = 0; k < p.size(); ++k) {
+    EngineParticle e;
+    e.id = static_cast<long>(p.id[k]) + 1;
+    for (int d = 0; d < dim; ++d) {
+      e.position[d] = p.position[k][d];
+      e.velocity[d] = p.velocity[k][d];
+    }
+    e.radius = p.radius[k];
+    out.particles.push_back(e);
+    out.min_mass = std::min(out.min_mass, p.mass[k]);
+    out.radius_min = std::min(out.radius_min, e.radius);
+    out.radius_max = std::max(out.radius_max, e.radius);
+  }
+}
+
+void set_linear(const LinearSprings& springs, const Study& study, EngineStudy& out) {
+  const auto laws = dem::contact_laws_of(springs, study.powder);
+  const double zeta = dem::damping_ratio_from_restitution(out.restitution);
+  out.linear_particle = {laws.particle.normal.kn, laws.particle.shear.ks, laws.particle.shear.friction, zeta};
+  out.linear_wall = {laws.wall.normal.kn, laws.wall.shear.ks, laws.wall.shear.friction, zeta};
+  out.pfc_slip = laws.particle.slip_on_spring_force;
+  // DieFill's adaptive step for the lightest particle held by the most
+  // contacts a packing of equal disks (6) or spheres (12) gives it at the
+  // stiffest spring: sqrt(m / sum k) times dem.time_step.safety.
+  const double k_max =
+      std::max({laws.particle.normal.kn, laws.particle.shear.ks, laws.wall.normal.kn, laws.wall.shear.ks});
+  const int most_contacts = out.dimension == 2 ? 6 : 12;
+  const double step = study.dem.time_step.safety * std::sqrt(out.min_mass / (most_contacts * k_max));
+  out.time_step = step;
+  out.time_step_reason = fmt::format(
+      "dem.time_step.safety {:g} x sqrt(m_min / ({} k_max)): DieFill's adaptive step for the lightest particle "
+      "with {} contacts of the stiffest spring",
+      study.dem.time_step.safety, most_contacts, most_contacts);
+}
+
+void set_hertz(const HertzMindlinMaterials& m, const Study& study, EngineStudy& out) {
+  const dem::ElasticMaterial particle{m.youngs_modulus, m.poisson_ratio};
+  const dem::ElasticMaterial wall{m.wall_youngs_modulus, m.wall_poisson_ratio};
+  const auto pp = dem::hertz_mindlin_elasticity(particle, particle);
+  const auto pw = dem::hertz_mindlin_elasticity(particle, wall);
+  const double zeta = dem::hertz_damping_ratio_from_restitution(out.restitution);
+  out.hertz = true;
+  out.hertz_particle = {pp.effective_youngs_modulus, pp.effective_shear_modulus, study.powder.friction, zeta};
+  out.hertz_wall = {pw.effective_youngs_modulus, pw.effective_shear_modulus, study.powder.particle_wall_friction(),
+                    zeta};
+  out.youngs_modulus = m.youngs_modulus;
+  out.poisson_ratio = m.poisson_ratio;
+  out.wall_youngs_modulus = m.wall_youngs_modulus;
+  out.wall_poisson_ratio = m.wall_poisson_ratio;
+  // DieFill's step for Hertz contacts: the smallest particle's Rayleigh step times the safety.
+  out.time_step = study.dem.time_step.safety * dem::rayleigh_time_step(out.radius_min, out.density, particle);
+  out.time_step_reason = fmt::format(
+      "dem.time_step.safety {:g} x the Rayleigh step of the smallest particle, as DieFill", study.dem.time_step.safety);
+}
+
+}  // namespace
+
+EngineStudy engine_study(const Study& study, Engine engine) {
+  refuse_what_no_engine_runs(study, engine);
+  EngineStudy out;
+  out.engine = engine;
+  out.study_name = study.name;
+  out.dimension = study.die.is_3d() ? 3 : 2;
+  out.depth = study.die.depth;
+  out.periodic_z = study.die.periodic_depth;
+  out.density = study.powder.density;
+  out.gravity = standard_gravity;
+  out.restitution = study.powder.damping.restitution;
+  const geometry::Box box = study.die.outline.bounding_box();
+  out.box_lo = box.min;
+  out.box_hi = box.max;
+  if (out.dimension == 2) {
+    add_particles(dem::generate_particles(study), out);
+  } else {
+    add_particles(dem::generate_particles_3d(study), out);
+  }
+  std::visit(
+      [&](const auto& law) {
+        using Law = std::decay_t<decltype(law)>;
+        if constexpr (std::is_same_v<Law, LinearSprings>) {
+          set_linear(law, study, out);
+        } else {
+          set_hertz(law, study, out);
+        }
+      },
+      study.powder.contact_law);
+  out.time_step = std::min(out.time_step, study.dem.time_step.fixed);
+  out.end_time = study.dem.end.time;
+  out.steps = static_cast<long>(std::ceil(out.end_time / out.time_step - 1e-9));
+  out.dump_every = std::max(1L, std::lround(study.dem.output.frame_interval / out.time_step));
+  out.skin = study.dem_skin();
+  return out;
+}
+
+}  // namespace diefill::engines
