@@ -47,6 +47,7 @@ Command add_cfd_command(CLI::App& app);
 Command add_compare_command(CLI::App& app);
 Command add_study_command(CLI::App& app);
 Command add_sweep_command(CLI::App& app);
+Command add_export_command(CLI::App& app);
 
 // The study with the constants it leaves unset taken from its calibration
 // (out/STUDY/calibrate/calibration.json, measured first when missing or stale),

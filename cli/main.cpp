@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   });
   const std::vector<Command> commands{add_check_command(app), add_calibrate_command(app), add_dem_command(app), add_cfd_command(app),
                                        add_compare_command(app), add_study_command(app),
-                                       add_sweep_command(app)};
+                                       add_sweep_command(app), add_export_command(app)};
 
   try {
     app.parse(argc, argv);

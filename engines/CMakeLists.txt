@@ -3,6 +3,10 @@ add_library(diefill_engines
   manifest.cpp
   engine_study.cpp
   lammps_blocks.cpp
+  data_file.cpp
+  lammps_deck.cpp
+  liggghts_deck.cpp
+  export.cpp
   dump_commands.cpp
 )
 add_library(diefill::engines ALIAS diefill_engines)

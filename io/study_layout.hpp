@@ -32,6 +32,8 @@ class StudyLayout {
   }
   std::filesystem::path plots() const { return root_ / "plots"; }
   std::filesystem::path report() const { return root_ / "report"; }
+  // `diefill export --to ENGINE`: the deck for LAMMPS or LIGGGHTS, and its run's dumps.
+  std::filesystem::path engine_export(const std::string& engine) const { return root_ / ("export-" + engine); }
 
  private:
   std::filesystem::path root_;
