@@ -115,6 +115,50 @@ void set_hertz(const HertzMindlinMaterials& m, const Study& study, EngineStudy& 
       "dem.time_step.safety {:g} x the Rayleigh step of the smallest particle, as DieFill", study.dem.time_step.safety);
 }
 
+// What the engine does otherwise than DieFill for this study: shown in the
+// deck's header, the manifest and `diefill export`'s output (docs/engines.md).
+std::vector<std::string> differences_of(const Study& study, const EngineStudy& s) {
+  std::vector<std::string> out;
+  const bool lammps = s.engine == Engine::lammps;
+  out.push_back(fmt::format("a fixed time step of {:.4g} s (DieFill's adapts to the contacts present)", s.time_step));
+  if (study.dem.end.equilibrium) {
+    out.push_back(fmt::format("runs to dem.end.time = {:g} s (DieFill stops once the bed is at rest)", s.end_time));
+  }
+  const auto& edges = study.die.outline.edges();
+  if (std::any_of(edges.begin(), edges.end(), [](const auto& e) { return e.kind == geometry::EdgeKind::atmosphere; })) {
+    out.push_back(
+        "a particle that crosses an open edge is lost where it leaves the box, at the engine's next "
+        "neighbour-list build (DieFill removes it in the cycle its centre crosses)");
+  }
+  if (!lammps && !s.hertz) {  // LIGGGHTS's tangential_model_history.h; LAMMPS rotates and rescales, as DieFill
+    out.push_back(
+        "the shear history is a displacement, projected onto the contact plane each step (DieFill rotates its stored "
+        "shear force, keeping its magnitude): the two differ by the square of a contact's rotation in one step");
+  }
+  if (s.pfc_slip) {
+    out.push_back(
+        "slip against mu times the total normal force (DieFill with stiffness_rule = \"pfc\": the "
+        "spring's normal force alone, PFC's test)");
+  }
+  if (!lammps && !s.hertz && s.radius_max > s.radius_min) {
+    out.push_back(
+        "the normal dashpot is gamma m_eff per atom-type pair: exact for the middle radii of 8 radius "
+        "classes, within a few percent of DieFill's damping ratio between them");
+  }
+  if (!lammps && s.dimension == 2) {
+    out.push_back(
+        "runs in 3D with the spheres held in the plane z = 0 (LIGGGHTS 3.8's mesh walls fail with the "
+        "periodic z of `dimension 2`): masses are the disks', inertia a sphere's 2/5 m r^2 (DieFill's "
+        "disks: 1/2 m r^2)");
+  }
+  if (!lammps && s.hertz) {
+    out.push_back(
+        "coefficientRestitution is set so that LIGGGHTS's damping ratio -sqrt(5/6) beta equals DieFill's "
+        "(solved for contacts that never pull); the rebound is the study's e in both");
+  }
+  return out;
+}
+
 }  // namespace
 
 EngineStudy engine_study(const Study& study, Engine engine) {
@@ -151,6 +195,7 @@ EngineStudy engine_study(const Study& study, Engine engine) {
   out.steps = static_cast<long>(std::ceil(out.end_time / out.time_step - 1e-9));
   out.dump_every = std::max(1L, std::lround(study.dem.output.frame_interval / out.time_step));
   out.skin = study.dem_skin();
+  out.differences = differences_of(study, out);
   return out;
 }
 
