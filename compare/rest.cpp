@@ -24,10 +24,14 @@ double rms_speed(const dem::Particles<dim>& p) {
 
 }  // namespace
 
+double dem_rms_speed(const DemFrame& frame) {
+  return frame.dimension == 3 ? rms_speed(frame.particles_3d) : rms_speed(frame.particles);
+}
+
 MethodRest dem_rest(const fs::path& dem_dir, const DemFrame& frame, double rest_speed) {
   MethodRest r;
   r.threshold = rest_speed;
-  r.rms_speed = frame.dimension == 3 ? rms_speed(frame.particles_3d) : rms_speed(frame.particles);
+  r.rms_speed = dem_rms_speed(frame);
   std::ifstream in(dem_dir / "summary.json");
   if (!in) return r;
   const nlohmann::json summary = nlohmann::json::parse(in, nullptr, false);

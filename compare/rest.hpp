@@ -23,6 +23,9 @@ struct MethodRest {
   double threshold = 0.0;
 };
 
+// sqrt(sum m |v|^2 / sum m) over the frame's particles, m/s.
+double dem_rms_speed(const DemFrame& frame);
+
 // The DEM's: summary.json of `dem_dir` and the frame compared; `rest_speed`
 // (Study::dem_rest_speed: its own rest test as a speed) shown as its threshold.
 MethodRest dem_rest(const std::filesystem::path& dem_dir, const DemFrame& frame, double rest_speed);

@@ -50,7 +50,7 @@ std::optional<cfd::CaseInfo> case_info_if_written(const std::filesystem::path& c
 
 CompareSummary run_compare(const Study& study, CompareOptions o) {
   const io::StudyLayout out(o.study_dir.empty() ? default_output_dir(study) : o.study_dir);
-  if (o.dem_dir.empty()) o.dem_dir = out.dem();
+  if (o.dem.dir.empty()) o.dem.dir = out.dem();
   if (o.cfd_case.empty()) o.cfd_case = out.cfd_case(o.model);
   if (o.out_dir.empty()) o.out_dir = out.comparison(o.model);
 
@@ -66,7 +66,7 @@ CompareSummary run_compare(const Study& study, CompareOptions o) {
                                          "in that range, or none for each method's final state.",
                                          o.time, o.cfd_case.string(), first, last));
   }
-  const DemFrame dem = read_dem_frame(o.dem_dir, o.time < 0.0 ? -1.0 : cfd.time);
+  const DemFrame dem = read_source_frame(o.dem, study, o.time < 0.0 ? -1.0 : cfd.time);
   const GridFields fields = build_grid_fields(study, dem, cfd, phases);
   const std::optional<cfd::CaseInfo> info = case_info_if_written(o.cfd_case);
   // A 3D case stands only for a DEM with front and back walls, the 2D case for the others.
@@ -76,15 +76,16 @@ CompareSummary run_compare(const Study& study, CompareOptions o) {
         "{}: a {} CFD case, against a DEM run {} ({}): the two stand for different dies; write the case again "
         "(`diefill cfd`) for this study.", o.cfd_case.string(), info->two_d ? "2D" : "3D",
         dem.dimension == 2 ? "in 2D" : dem_walled_3d ? "in 3D with front and back walls" : "in 3D with a periodic depth",
-        o.dem_dir.string()));
+        o.dem.dir.string()));
   }
-  const MethodRest dem_state = dem_rest(o.dem_dir, dem, study.dem_rest_speed());
+  const MethodRest dem_state = source_rest(o.dem, dem, study.dem_rest_speed());
   const MethodRest cfd_state = cfd_rest(info ? &*info : nullptr, cfd.time);
   CompareSummary summary{compute_metrics(study, fields, dem, phases), dem.time, cfd.time, o.out_dir, dem_state, cfd_state};
-  // The replicates, each at the frame the study's own run was compared at.
+  // The replicates, each at the frame the study's own run was compared at (DieFill's
+  // runs only: an engine's export is one run).
   std::vector<unsigned> seeds{study.dem.seed};
   std::vector<Metrics> runs{summary.metrics};
-  for (const ReplicateRun& replicate : dem_replicates(study, out)) {
+  for (const ReplicateRun& replicate : o.dem.is_engine() ? std::vector<ReplicateRun>{} : dem_replicates(study, out)) {
     if (!std::filesystem::exists(replicate.dir)) {
       throw std::runtime_error(fmt::format("dem.replicates = {}: no DEM result in {} (seed {}); `diefill study` runs the "
                                            "replicates, or lower dem.replicates.", study.dem.replicates,
@@ -106,7 +107,9 @@ CompareSummary run_compare(const Study& study, CompareOptions o) {
   provenance.cfd_time = cfd.time;
   provenance.dem_rest = dem_state;
   provenance.cfd_rest = cfd_state;
-  provenance.dem_start_mass = frame_mass(read_dem_frame(o.dem_dir, 0.0));
+  provenance.dem_start_mass = frame_mass(read_source_frame(o.dem, study, 0.0));
+  provenance.dem_source = o.dem.engine_title();
+  provenance.dem_source_dir = o.dem.dir;
   provenance.dem_mass = frame_mass(dem);
   provenance.dem_mass_departed = dem.mass_departed;
   if (info && info->start_mass > 0.0) {
@@ -134,7 +137,7 @@ CompareSummary run_compare(const Study& study, CompareOptions o) {
     return std::filesystem::exists(dir / "compare.h5") || std::filesystem::exists(dir / "metrics.json");
   });
   write_compare_outputs(o.out_dir, fields, summary.metrics, provenance);
-  write_series(o.out_dir / "series.h5", study, o.dem_dir, o.cfd_case, phases, fields.grid, fields.inside);
+  write_series(o.out_dir / "series.h5", study, o.dem, o.cfd_case, phases, fields.grid, fields.inside);
   return summary;
 }
 

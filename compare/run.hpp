@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <string>
 
+#include "compare/dem_source.hpp"
 #include "compare/metrics.hpp"
 #include "compare/rest.hpp"
 #include "geometry/study.hpp"
@@ -15,7 +16,7 @@ struct CompareOptions {
   std::string model;                  // a CFD model of the study
   double time = -1.0;                 // < 0: each method's final state
   std::filesystem::path study_dir;    // the study's outputs; default out/STUDY
-  std::filesystem::path dem_dir;      // default STUDY_DIR/dem
+  DemSource dem;                      // default: DieFill's frames in STUDY_DIR/dem
   std::filesystem::path cfd_case;     // default STUDY_DIR/cfd/MODEL
   std::filesystem::path out_dir;      // default STUDY_DIR/compare/MODEL
 };

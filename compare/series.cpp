@@ -59,7 +59,7 @@ class ParaviewSeries {
 
 }  // namespace
 
-void write_series(const fs::path& path, const Study& study, const fs::path& dem_dir, const fs::path& cfd_case,
+void write_series(const fs::path& path, const Study& study, const DemSource& dem, const fs::path& cfd_case,
                   const CfdPhases& phases, const geometry::UniformGrid& grid, const std::vector<double>& inside) {
   const size_t cells = static_cast<size_t>(grid.cell_count()), regions = study.die.regions.size();
   // Each region's area of die per grid cell, to average fields over regions.
@@ -83,7 +83,7 @@ void write_series(const fs::path& path, const Study& study, const fs::path& dem_
     cfd_times.push_back(cfd.time);
     // The start (time 0) has no p yet: the series begins at the first time the solver wrote.
     if (cfd.scalars.count("p")) {
-      const DemFrame frame = read_dem_frame(dem_dir, cfd.time);
+      const DemFrame frame = read_source_frame(dem, study, cfd.time);
       paraview.add(build_grid_fields(study, frame, cfd, phases), cfd.time, frame.time);
     }
     const auto alpha = mapping.apply(cfd.scalars.at(phases.powder_field));
@@ -118,24 +118,10 @@ void write_series(const fs::path& path, const Study& study, const fs::path& dem_
     }
   }
 
-  std::vector<fs::path> frames;
-  if (fs::is_directory(dem_dir / "frames")) {
-    for (const auto& e : fs::directory_iterator(dem_dir / "frames")) {
-      if (e.path().extension() == ".h5" && e.path().filename().string().starts_with("frame_")) frames.push_back(e.path());
-    }
-  }
-  std::sort(frames.begin(), frames.end());
-  std::vector<double> dem_times, dem_region_fraction, dem_region_empty;
-  for (const fs::path& frame : frames) {
-    const io::Hdf5File f = io::Hdf5File::open_read(frame);
-    if (!f.exists("regions/solid_fraction")) continue;
-    const auto solid = f.read_doubles("regions/solid_fraction");
-    const auto empty = f.read_doubles("regions/empty_fraction");
-    if (solid.size() != regions) continue;
-    dem_times.push_back(f.double_attribute("/", "time"));
-    dem_region_fraction.insert(dem_region_fraction.end(), solid.begin(), solid.end());
-    dem_region_empty.insert(dem_region_empty.end(), empty.begin(), empty.end());
-  }
+  const RegionFillSeries fill = region_fill_series(dem, study);
+  const std::vector<double>& dem_times = fill.times;
+  const std::vector<double>& dem_region_fraction = fill.solid_fraction;
+  const std::vector<double>& dem_region_empty = fill.empty_fraction;
 
   std::string names;
   for (const Region& r : study.die.regions) names += (names.empty() ? "" : ",") + r.name;

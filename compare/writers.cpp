@@ -149,6 +149,7 @@ nlohmann::json metrics_json(const Metrics& m, const Provenance& p, const GridFie
   return {{"study", p.study_name},
           {"model", p.model},
           {"inputs", {{"dem_frame", p.dem_frame.string()}, {"dem_time", p.dem_time},
+                      {"dem_source", p.dem_source}, {"dem_source_dir", p.dem_source_dir.string()},
                       {"cfd_case", p.cfd_case.string()}, {"cfd_time", p.cfd_time}}},
           {"rest", {{"dem", rest(p.dem_rest)}, {"cfd", rest(p.cfd_rest)}}},
           {"start_mass", {{"dem", number(p.dem_start_mass)},
@@ -206,6 +207,7 @@ void write_compare_outputs(const std::filesystem::path& dir, const GridFields& f
     h5.set_attribute("/", "model", p.model);
     h5.set_attribute("/", "dem_frame", p.dem_frame.string());
     h5.set_attribute("/", "dem_time", p.dem_time);
+    h5.set_attribute("/", "dem_source", p.dem_source);
     h5.set_attribute("/", "cfd_case", p.cfd_case.string());
     h5.set_attribute("/", "cfd_time", p.cfd_time);
     h5.set_attribute("/", "metrics", json.dump());

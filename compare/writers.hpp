@@ -15,6 +15,9 @@ namespace diefill::compare {
 struct Provenance {
   std::string study_name, study_text, model;
   std::filesystem::path dem_frame, cfd_case;
+  // Which DEM the result is ("DieFill", "LAMMPS", "LIGGGHTS") and the folder it was read from.
+  std::string dem_source = "DieFill";
+  std::filesystem::path dem_source_dir;
   double dem_time = 0.0, cfd_time = 0.0;
   MethodRest dem_rest, cfd_rest;
   // The powder each run started with (2D: kg per metre of thickness; 3D: kg):
