@@ -17,6 +17,7 @@ struct CompareCommandOptions {
   std::string model;
   double time = -1.0;
   std::string out;
+  std::string dem_from;  // ENGINE:DIR: an engine's dumps as the DEM result
 };
 
 // "at rest (...)" or "still moving (...)", with how the run ended and the rms speed.
@@ -45,19 +46,26 @@ Command add_compare_command(CLI::App& app) {
   sub->add_option("--model", options->model, "CFD model to compare with (default: each of the study's cfd.models)");
   sub->add_option("--time", options->time, "Simulated time to compare, s (default: each method's final state)");
   sub->add_option("--out", options->out, "Output folder (default: out/STUDY/compare/MODEL)");
+  sub->add_option("--dem-from", options->dem_from,
+                  "ENGINE:DIR: the DEM result from the dumps of a deck `diefill export` wrote (ENGINE lammps or "
+                  "liggghts, DIR its --out folder) instead of out/STUDY/dem");
   return {sub, [options] {
             const Study loaded = options->study.load();
             const std::vector<std::string> models = options->model.empty() ? loaded.cfd.models
                                                                            : std::vector<std::string>{options->model};
+            const compare::DemSource dem =
+                options->dem_from.empty() ? compare::DemSource{} : compare::parse_dem_from(options->dem_from);
             const Study study = calibrated(loaded, false, models, /*needs_bulk_packing=*/true);
             for (const std::string& model : models) {
               compare::CompareOptions o;
               o.model = model;
               o.time = options->time;
+              o.dem = dem;
               if (!options->out.empty()) o.out_dir = models.size() == 1 ? options->out : options->out + "/" + model;
               const compare::CompareSummary s = compare::run_compare(study, o);
               const auto& m = s.metrics;
-              fmt::print("compare {} / {}: DEM t = {:.4g} s, CFD t = {:.4g} s\n", study.name, model, s.dem_time, s.cfd_time);
+              fmt::print("compare {} / {}: DEM{} t = {:.4g} s, CFD t = {:.4g} s\n", study.name, model,
+                         dem.is_engine() ? " (" + dem.engine_title() + ")" : "", s.dem_time, s.cfd_time);
               fmt::print("  fill: empty share of the die DEM {:.3f}, CFD {:.3f}; overlap of the filled areas {:.3f}\n",
                          m.fill_shape.dem_empty_share, m.fill_shape.cfd_empty_share, m.fill_shape.overlap);
               fmt::print("  packed density ({} cells filled in both): DEM {:.5g}, CFD {:.5g} kg/m^3, CFD - DEM {:.3g} "

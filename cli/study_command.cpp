@@ -40,6 +40,9 @@ Command add_study_command(CLI::App& app) {
                 "Also run each CFD model with half the cell size and with half the time step, and compare each with "
                 "the DEM (STUDY_DIR/sensitivity/; the report says how far each metric moved)");
   sub->add_option("--out", options->out, "The study's folder (default out/NAME, NAME the study's name)");
+  sub->add_option("--dem-from", options->run.dem_from,
+                  "ENGINE:DIR: the DEM result from the dumps of a deck `diefill export` wrote (ENGINE lammps or "
+                  "liggghts); the DEM stage does not run, the comparisons, plots and report take the dumps");
   sub->add_option("--jobs", options->run.jobs,
                   "Stages run at once: the CFD models side by side and beside the DEM (default: the cores over the "
                   "larger of --threads and --np; 1 runs one stage after another)")

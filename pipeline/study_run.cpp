@@ -14,6 +14,8 @@
 
 #include "calibrate/calibration.hpp"
 #include "cfd_cases/runner.hpp"
+#include "compare/dem_source.hpp"
+#include "compare/engine_dump.hpp"
 #include "compare/replicates.hpp"
 #include "compare/run.hpp"
 #include "compare/sensitivity.hpp"
@@ -96,6 +98,13 @@ void run_study(const Study& loaded, const StudyRunOptions& options) {
   const auto start = Clock::now();
   const fs::path& data = options.data_dir;
   const io::StudyLayout out(options.out.empty() ? default_output_dir(loaded) : options.out);
+  // An engine's dumps as the DEM result: refused here, before anything runs, if they are not this study's.
+  const compare::DemSource dem_source = options.dem_from.empty() ? compare::DemSource{.kind = compare::DemSource::Kind::diefill, .dir = out.dem()}
+                                                                 : compare::parse_dem_from(options.dem_from);
+  if (dem_source.is_engine()) {
+    compare::open_engine_dump(dem_source.dir, dem_source.kind == compare::DemSource::Kind::lammps
+                                                  ? engines::Engine::lammps : engines::Engine::liggghts, loaded);
+  }
   // Held to the end: a second study into the same folder is refused while this one runs.
   const io::OutputFolder folder(out.root(), io::this_command(), holds_study_output);
   // The continuum models' constants the study leaves unset, measured on its
@@ -124,7 +133,8 @@ void run_study(const Study& loaded, const StudyRunOptions& options) {
 
   // What the stages share, all made before the stages start: each lives longer than the
   // StageRunner, whose end waits for every stage's thread.
-  const std::vector<compare::ReplicateRun> replicates = compare::dem_replicates(study, out);
+  const std::vector<compare::ReplicateRun> replicates =
+      dem_source.is_engine() ? std::vector<compare::ReplicateRun>{} : compare::dem_replicates(study, out);
   if (!replicates.empty()) order.push_back("dem-replicates");
   const std::vector<std::string> cfd_models = cfd_models_to_run(study);
   const std::vector<compare::SensitivityVariant> variants =
@@ -160,6 +170,18 @@ void run_study(const Study& loaded, const StudyRunOptions& options) {
   // The DEM, then its replicates (other seeds, dem.replicates) for the spread of its metrics.
   stages.start([&, promise = &dem_promise] {
     try {
+      if (dem_source.is_engine()) {
+        // The dumps stand for the DEM stage: checked again (they may have changed since), and the
+        // comparisons always run again on them.
+        stages.run("dem", true, [&] {
+          const compare::DemFrame last = compare::read_source_frame(dem_source, study);
+          stages.say(fmt::format("DEM: {} dumps from {}: {} particles at t = {:.4g} s (diefill dem not run)",
+                                 dem_source.engine_title(), dem_source.dir.string(),
+                                 last.dimension == 3 ? last.particles_3d.size() : last.particles.size(), last.time));
+        });
+        promise->set_value(true);
+        return;
+      }
       bool ran = stages.run("dem", false, [&] {
         dem::RunOptions run;
         run.out_dir = out.dem();
@@ -213,6 +235,7 @@ void run_study(const Study& loaded, const StudyRunOptions& options) {
         compare::CompareOptions o;
         o.model = model;
         o.study_dir = out.root();
+        o.dem = dem_source;
         compare::run_compare(study, o);
         stages.say(fmt::format("compare {}: {}", model, out.comparison(model).string()));
       }, &hdf5);
@@ -235,6 +258,7 @@ void run_study(const Study& loaded, const StudyRunOptions& options) {
           o.study_dir = out.root();
           o.cfd_case = dir / "case";
           o.out_dir = dir / "compare";
+          o.dem = dem_source;
           compare::run_compare(variant.study, o);
           nlohmann::json record_variant{{"model", model}, {"variant", variant.name},
                                         {"description", variant.description}};
@@ -256,16 +280,22 @@ void run_study(const Study& loaded, const StudyRunOptions& options) {
       failures += plot(py + quoted(scripts / "plot_calibration.py") + " " + quoted(out.calibration()) +
                              " -o " + quoted(out.plots() / "calibration.png") + " >/dev/null");
     }
-    failures += plot(py + quoted(scripts / "plot_dem_measurements.py") + " " + quoted(out.dem()) +
-                           " -o " + quoted(out.plots()) + " >/dev/null");
+    // Plots of DieFill's DEM folder: not of an engine's dumps (a DEM folder there is another run's).
+    const bool own_dem = !dem_source.is_engine();
+    if (own_dem) {
+      failures += plot(py + quoted(scripts / "plot_dem_measurements.py") + " " + quoted(out.dem()) + " -o " +
+                       quoted(out.plots()) + " >/dev/null");
+    }
     // What left through the open edges, if anything did.
-    if (fs::exists(out.dem() / "outflow.csv")) {
+    if (own_dem && fs::exists(out.dem() / "outflow.csv")) {
       failures += plot(py + quoted(scripts / "plot_outflow.py") + " " + quoted(out.dem()) + " -o " +
                              quoted(out.plots()) + " >/dev/null");
     }
     // DEM snapshots at a few times, like the reference study's figures 19-25.
     std::vector<fs::path> frames;
-    for (const auto& e : fs::directory_iterator(out.dem() / "frames")) frames.push_back(e.path());
+    if (own_dem) {
+      for (const auto& e : fs::directory_iterator(out.dem() / "frames")) frames.push_back(e.path());
+    }
     std::sort(frames.begin(), frames.end());
     for (size_t k : {frames.size() / 4, frames.size() / 2, frames.size() - 1}) {
       if (frames.empty()) break;
@@ -273,7 +303,7 @@ void run_study(const Study& loaded, const StudyRunOptions& options) {
                              quoted(out.plots() / fmt::format("dem_snapshot_{:06d}.png", k)) + " >/dev/null");
     }
     // Feed-shoe and vibration results (dem/fill_metrics.json): the density map and wall forces.
-    if (fs::exists(out.dem() / "fill_metrics.json") && fs::exists(out.dem() / "density_map.csv")) {
+    if (own_dem && fs::exists(out.dem() / "fill_metrics.json") && fs::exists(out.dem() / "density_map.csv")) {
       failures += plot(py + quoted(scripts / "plot_feed_shoe.py") + " " + quoted(out.dem()) + " -o " +
                              quoted(out.plots()) + " >/dev/null");
     }
@@ -285,11 +315,13 @@ void run_study(const Study& loaded, const StudyRunOptions& options) {
                                " >/dev/null");
       }
     }
-    failures += plot(py + quoted(scripts / "plot_animation.py") + " " + quoted(out.root()) + " -o " +
+    failures += plot(py + quoted(scripts / "plot_animation.py") + (own_dem ? " " : " --cfd-only ") + quoted(out.root()) + " -o " +
                            quoted(out.plots()) + " >/dev/null");
     if (failures) throw std::runtime_error(fmt::format("{} plot script(s) failed; see their messages above.", failures));
   });
   nlohmann::json record{{"study", study.name}, {"jobs", jobs}, {"scripts", scripts.string()}};
+  // Which DEM the report is of: DieFill's own run, or an engine's dumps (docs/compare.md, "--dem-from").
+  record["dem_source"] = {{"engine", dem_source.engine_title()}, {"dir", dem_source.dir.string()}};
   record["stages"] = stages.records(order);
   record["stages"].insert(record["stages"].begin(),
                           calibration_ran

@@ -19,6 +19,9 @@ struct StudyRunOptions {
   int threads = 1;           // DEM solver threads (the result is the same for any count)
   int processors = 1;        // CFD processes (> 1: decomposed, mpirun)
   int jobs = 0;              // stages at once; 0: default_stage_jobs
+  // ENGINE:DIR (compare/dem_source.hpp): an engine's dumps are the DEM result; the
+  // DEM stage and its replicates do not run, nor the plots of DieFill's DEM folder.
+  std::string dem_from;
   std::filesystem::path out;       // the study's folder; empty: out/NAME
   std::filesystem::path data_dir;  // the plot scripts (scripts/) and report generator (report/)
 };

@@ -118,7 +118,9 @@ def compared_state(m):
     in_die = {method: (block.get("in_die") if isinstance(block, dict) else None)
               for method, block in (m.get("mass") or {}).items()}
     rows = []
-    for method, label, time_key in (("dem", "DEM", "dem_time"), ("cfd", f"CFD {m.get('model', '')}", "cfd_time")):
+    source = inputs.get("dem_source", "DieFill")
+    dem_label = "DEM" if source == "DieFill" else f"DEM ({source})"
+    for method, label, time_key in (("dem", dem_label, "dem_time"), ("cfd", f"CFD {m.get('model', '')}", "cfd_time")):
         r = rest.get(method, {})
         if r.get("known"):
             state = "<b>at rest</b>" if r.get("at_rest") else "<b>still moving</b>"
@@ -340,8 +342,12 @@ def main():
     report_dir = study_dir / "report"
     report_dir.mkdir(parents=True, exist_ok=True)
     plots = study_dir / "plots"
-    dem_summary = load_json(study_dir / "dem" / "summary.json")
     run = load_json(study_dir / "study.json") or {}
+    # The DEM result is DieFill's own run, or an engine's dumps (diefill study --dem-from): then
+    # out/STUDY/dem, if there, is another run's and is not shown.
+    dem_source = run.get("dem_source") or {"engine": "DieFill"}
+    own_dem = dem_source.get("engine", "DieFill") == "DieFill"
+    dem_summary = load_json(study_dir / "dem" / "summary.json") if own_dem else None
     compare_dir = study_dir / "compare"
     metrics_by_model = {}
     if compare_dir.exists():
@@ -378,6 +384,12 @@ def main():
 
     sections += feed_shoe(study_dir, study, report_dir, plots, metrics_by_model)
 
+    if not own_dem:
+        sections.append(f"<p><b>The DEM result is {html.escape(dem_source['engine'])}'s</b>, read from the dumps of "
+                        f"the deck <code>diefill export</code> wrote, in <code>{html.escape(dem_source.get('dir', ''))}"
+                        "</code> (<code>--dem-from</code>, docs/compare.md): DieFill's DEM did not run. What the dumps "
+                        "do not hold (how the run ended, the measurement circles, particle histories, the outflow "
+                        "per edge) is not reported.</p>")
     margin = study.get("compare", {}).get("density_margin", 0.02)
     sections += ["<h2>Comparison</h2>", cell_size_warning(study), conclusions(metrics_by_model, dem_summary, margin)]
     sections += sensitivity(study_dir, metrics_by_model, margin)
@@ -403,6 +415,10 @@ def main():
                      figure(report_dir, plots / f"cfd_fill_{model}.gif", f"CFD {model}: the fill, animated")]
 
     sections.append("<h2>DEM</h2>")
+    if not own_dem:
+        sections.append(f"<p>{html.escape(dem_source['engine'])}'s run: its fields are in the comparison above.</p>")
+        write_page(report_dir, study["study"]["name"], sections)
+        return
     for png in sorted(plots.glob("dem_snapshot_*.png")):
         sections.append(figure(report_dir, png, f"DEM snapshot {png.stem.split('_')[-1]}"))
     sections += [figure(report_dir, plots / "dem_fill.gif", "DEM: the fill, animated"),

@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Animations of the fill as GIFs: the DEM particles frame by frame, and the CFD
 powder fraction at every written time.
-    plot_animation.py out/STUDY -o DIR"""
+    plot_animation.py [--cfd-only] out/STUDY -o DIR
+--cfd-only: no DEM animation (the study's DEM result is an engine's dumps, not out/STUDY/dem)."""
 import glob
 from pathlib import Path
 
@@ -75,10 +76,12 @@ def cfd_animation(compare_dir, output):
 
 def main():
     parser = input_output_parser(__doc__, "study_dir", input_help="out/STUDY")
+    parser.add_argument("--cfd-only", action="store_true", help="no DEM animation")
     args = parser.parse_args()
     study_dir, out = Path(args.study_dir), Path(args.output)
     out.mkdir(parents=True, exist_ok=True)
-    dem_animation(study_dir / "dem", out / "dem_fill.gif")
+    if not args.cfd_only:
+        dem_animation(study_dir / "dem", out / "dem_fill.gif")
     for compare_dir in sorted((study_dir / "compare").glob("*")):
         cfd_animation(compare_dir, out / f"cfd_fill_{compare_dir.name}.gif")
 
