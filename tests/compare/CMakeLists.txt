@@ -1,4 +1,5 @@
-add_executable(compare_tests cell_mapping_test.cpp damaged_frames_test.cpp grid_fields_test.cpp kinetic_closures_test.cpp
+add_executable(compare_tests cell_mapping_test.cpp damaged_frames_test.cpp engine_dump_test.cpp grid_fields_test.cpp
+                             kinetic_closures_test.cpp
                              metrics_test.cpp)
 target_link_libraries(compare_tests PRIVATE diefill::compare diefill::geometry diefill::io nlohmann_json::nlohmann_json
                       GTest::gtest_main diefill_warnings)
