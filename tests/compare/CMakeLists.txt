@@ -21,3 +21,12 @@ target_link_libraries(compare_kinetic_statics_tests PRIVATE diefill::compare die
                       GTest::gtest_main diefill_warnings)
 target_compile_definitions(compare_kinetic_statics_tests PRIVATE DIEFILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(compare_kinetic_statics_tests TEST_PREFIX "compare." PROPERTIES COST 70 LABELS "openfoam" TIMEOUT 300)
+
+# The dump lines run in LAMMPS and LIGGGHTS on a bed at rest (1 and 2 MPI ranks), read
+# back against statics; no OpenFOAM. A few seconds; skips without lmp, liggghts or mpirun.
+add_executable(compare_engine_statics_tests engine_statics_test.cpp)
+target_link_libraries(compare_engine_statics_tests PRIVATE diefill::compare diefill::engines diefill::geometry fmt::fmt
+                      GTest::gtest_main diefill_warnings)
+target_compile_definitions(compare_engine_statics_tests PRIVATE DIEFILL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gtest_discover_tests(compare_engine_statics_tests TEST_PREFIX "compare." PROPERTIES LABELS "physics" TIMEOUT 120
+                     SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
