@@ -55,6 +55,7 @@ Command add_compare_command(CLI::App& app) {
                                                                            : std::vector<std::string>{options->model};
             const compare::DemSource dem =
                 options->dem_from.empty() ? compare::DemSource{} : compare::parse_dem_from(options->dem_from);
+            compare::check_source(dem, loaded);  // refused before a calibration runs
             const Study study = calibrated(loaded, false, models, /*needs_bulk_packing=*/true);
             for (const std::string& model : models) {
               compare::CompareOptions o;

@@ -68,6 +68,10 @@ DemSource parse_dem_from(const std::string& text) {
   return s;
 }
 
+void check_source(const DemSource& source, const Study& study) {
+  if (source.is_engine()) (void)open_engine_dump(source.dir, engine_of(source), study);
+}
+
 DemFrame read_source_frame(const DemSource& source, const Study& study, double time) {
   if (!source.is_engine()) return read_dem_frame(source.dir, time);
   const EngineDump dump = open_engine_dump(source.dir, engine_of(source), study);

@@ -28,6 +28,10 @@ struct DemSource {
 // "lammps:DIR" or "liggghts:DIR". Throws std::runtime_error naming the allowed prefixes.
 DemSource parse_dem_from(const std::string& text);
 
+// Throws, as reading would, where an engine's folder is not this study's dumps
+// (engine_dump.hpp: before anything else is read or written); nothing for DieFill's frames.
+void check_source(const DemSource& source, const Study& study);
+
 // The frame nearest `time` (the last when `time` < 0). Throws naming what is
 // missing or wrong (dem_frame.hpp, engine_dump.hpp).
 DemFrame read_source_frame(const DemSource& source, const Study& study, double time = -1.0);

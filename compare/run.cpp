@@ -54,6 +54,7 @@ CompareSummary run_compare(const Study& study, CompareOptions o) {
   if (o.cfd_case.empty()) o.cfd_case = out.cfd_case(o.model);
   if (o.out_dir.empty()) o.out_dir = out.comparison(o.model);
 
+  check_source(o.dem, study);  // an engine's dumps of another study are refused before the CFD is read
   const CfdPhases phases = phases_of(study, o.model);
   // At a time T: the CFD's written time nearest T, and the DEM frame nearest
   // that (not nearest T on its own), so the two states are as close in time as

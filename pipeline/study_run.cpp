@@ -15,7 +15,6 @@
 #include "calibrate/calibration.hpp"
 #include "cfd_cases/runner.hpp"
 #include "compare/dem_source.hpp"
-#include "compare/engine_dump.hpp"
 #include "compare/replicates.hpp"
 #include "compare/run.hpp"
 #include "compare/sensitivity.hpp"
@@ -101,10 +100,7 @@ void run_study(const Study& loaded, const StudyRunOptions& options) {
   // An engine's dumps as the DEM result: refused here, before anything runs, if they are not this study's.
   const compare::DemSource dem_source = options.dem_from.empty() ? compare::DemSource{.kind = compare::DemSource::Kind::diefill, .dir = out.dem()}
                                                                  : compare::parse_dem_from(options.dem_from);
-  if (dem_source.is_engine()) {
-    compare::open_engine_dump(dem_source.dir, dem_source.kind == compare::DemSource::Kind::lammps
-                                                  ? engines::Engine::lammps : engines::Engine::liggghts, loaded);
-  }
+  compare::check_source(dem_source, loaded);
   // Held to the end: a second study into the same folder is refused while this one runs.
   const io::OutputFolder folder(out.root(), io::this_command(), holds_study_output);
   // The continuum models' constants the study leaves unset, measured on its

@@ -200,6 +200,9 @@ void engine_at_rest(Engine engine, const std::string& executable) {
     EXPECT_NEAR(last[0].contacts[c].normal_force, last[1].contacts[c].normal_force, 1e-12 * weight);
     EXPECT_NEAR((last[0].contacts[c].shear_force - last[1].contacts[c].shear_force).norm(), 0.0, 1e-12 * weight);
   }
+  if (!::testing::Test::HasFailure()) {
+    fs::remove_all(fs::temp_directory_path() / ("diefill-engine-statics-" + std::to_string(::getpid())));
+  }
 }
 
 }  // namespace
