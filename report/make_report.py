@@ -40,8 +40,9 @@ def contact_law_rows(p):
     return [("contact law", name)] + [(key, fmt(value)) for key, value in sorted(own.items())]
 
 
-def parameters(study, study_dir):
-    """The study's inputs, and what its CFD cases stand for."""
+def parameters(study, study_dir, dem_source=None):
+    """The study's inputs, and what its CFD cases stand for; with an engine's DEM
+    result (dem_source), the time step its deck ran at (its diefill-export.json)."""
     p, d, c = study["powder"], study["dem"], study["cfd"]
     fill = p["fill"]
     count = fill.get("count", f"packing {fill.get('packing')}")
@@ -68,6 +69,11 @@ def parameters(study, study_dir):
         ("CFD models", ", ".join(c["models"])), ("CFD cell size", f"{c['cell_size']:g} m"),
         ("CFD end time", f"{c['end_time']:g} s"),
     ]
+    engine = (dem_source or {}).get("engine", "DieFill")
+    if engine != "DieFill":
+        manifest = load_json(Path(dem_source.get("dir", "")) / "diefill-export.json") or {}
+        step = f"{engine}: fixed {manifest['time_step']:.4g} s" if "time_step" in manifest else f"{engine}'s (not recorded)"
+        rows = [(k, step if k == "DEM time step" else v) for k, v in rows]
     # What the CFD cases stand for (2D, a 2D slice of a periodic 3D die, or 3D with its walls), as written.
     cases = [(load_json(case / "diefill-case.json") or {}, case) for case in sorted((study_dir / "cfd").glob("*"))]
     geometries = sorted({f"{info['geometry']}, {meshed_cells(case, info)} cells" for info, case in cases if "geometry" in info})
@@ -365,7 +371,7 @@ def main():
 
     sections = [f"<h1>{html.escape(study['study']['name'])}</h1>",
                 f"<p>{html.escape(study['study'].get('description', ''))}</p>",
-                "<h2>Study</h2>", parameters(study, study_dir), continuum_constants(study_dir),
+                "<h2>Study</h2>", parameters(study, study_dir, dem_source), continuum_constants(study_dir),
                 figure(report_dir, plots / "calibration.png", "diefill calibrate: the settled packing and its interior "
                        "(top), the same bed slumped through a gate and its fitted flank (bottom)"),
                 figure(report_dir, plots / "die.png", "The die: walls, open edges and vents, regions, fill region")]

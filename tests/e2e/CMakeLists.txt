@@ -31,3 +31,8 @@ set_tests_properties(e2e.install PROPERTIES LABELS "e2e" TIMEOUT 300)
 # compare on snapped slanted-wall meshes, 2D and 3D: the CFD's masses and coverage are the mesh's.
 add_test(NAME e2e.slanted_compare COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slanted_compare_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
 set_tests_properties(e2e.slanted_compare PROPERTIES COST 90 LABELS "openfoam;e2e" TIMEOUT 600 SKIP_RETURN_CODE 77)
+
+# ci-small by DieFill and by its exported LAMMPS and LIGGGHTS decks: the same packing and wall load,
+# and one impact's restitution in each (skips without lmp and liggghts).
+add_test(NAME e2e.engines_cross_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engines_cross_check_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
+set_tests_properties(e2e.engines_cross_check PROPERTIES COST 35 LABELS "e2e" TIMEOUT 600 SKIP_RETURN_CODE 77)

@@ -1,0 +1,147 @@
+#!/usr/bin/env bash
+# ci-small run by DieFill and by its exported LAMMPS and LIGGGHTS decks (seeds
+# 1-3), and one disk's impact in each deck: the engines settle to DieFill's
+# packing and carry its weight, and their dashpots give the study's
+# restitution (docs/engines.md, "Agreement").
+#   engines_cross_check_test.sh DIEFILL SOURCE_DIR
+set -u
+diefill=$1 src=$2
+for exe in lmp liggghts; do
+  command -v "$exe" >/dev/null || { echo "SKIP: $exe is not installed"; exit 77; }
+done
+study=$src/studies/ci-small.toml
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+
+for seed in 1 2 3; do
+  "$diefill" dem "$study" --set dem.seed=$seed --out "$work/diefill-$seed" --quiet >/dev/null || fail "diefill dem, seed $seed"
+  for engine in lammps liggghts; do
+    "$diefill" export "$study" --set dem.seed=$seed --to $engine --out "$work/$engine-$seed" >/dev/null ||
+      fail "export to $engine, seed $seed"
+    (cd "$work/$engine-$seed" && ./run.sh >run.out 2>&1) || fail "$engine, seed $seed: $(tail -5 "$work/$engine-$seed/run.out")"
+  done
+done
+
+# One disk dropped on the main section's floor, with a step that resolves the
+# contact in some 1200 steps (dem.time_step.fixed caps the export's step), in
+# DieFill (its history every 0.5 ms) and in both decks (dumps every 0.5 ms).
+impact=(--set powder.fill.count=1 --set dem.time_step.fixed=2e-7 --set dem.time_step.fixed_cycles=3000000
+        --set dem.end.time=0.45 --set dem.end.equilibrium=false)
+"$diefill" dem "$study" "${impact[@]}" --set dem.output.frame_interval=0.45 --set "dem.history.ids=[0]" \
+  --set dem.history.every=0 --set dem.history.interval=2500 --out "$work/impact-diefill" --quiet >/dev/null ||
+  fail "diefill dem, the impact"
+for engine in lammps liggghts; do
+  "$diefill" export "$study" --to $engine --out "$work/impact-$engine" "${impact[@]}" \
+    --set dem.output.frame_interval=0.0005 >/dev/null ||
+    fail "export of the impact to $engine"
+  (cd "$work/impact-$engine" && ./run.sh >run.out 2>&1) || fail "$engine impact: $(tail -5 "$work/impact-$engine/run.out")"
+done
+
+PYTHONPATH=$src/tests/lib /usr/bin/python3 - "$work" <<'PY' || exit 1
+import glob, math, os, sys
+from disk_box import solid_fraction
+
+work = sys.argv[1]
+main = (0.0, 0.06, 0.12, 0.14)  # ci-small's main region
+g, rho = 9.81, 7800.0
+
+def dumps(folder):
+    files = glob.glob(os.path.join(folder, "dump", "particles.*.dump"))
+    return sorted(files, key=lambda f: int(f.split(".")[-2]))
+
+def atoms(path):
+    lines = open(path).read().split("\n")
+    at = next(i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS"))
+    cols = lines[at].split()[2:]
+    return [dict(zip(cols, map(float, l.split()))) for l in lines[at + 1:] if l.strip()]
+
+def weight(folder):
+    w = 0.0
+    for l in open(os.path.join(folder, "data.diefill")):
+        p = l.split()
+        if len(p) == 7 and p[0].isdigit():
+            w += rho * math.pi * (float(p[2]) / 2) ** 2 * g
+    return w
+
+def last_row(path):
+    return [float(v) for v in open(path).read().split("\n")[-2].split()[1:]]
+
+bad = []
+# DieFill's packing of the main section over 20 seeds (measured 2026-12-22,
+# docs/engines.md): mean 0.8119, standard deviation 0.0049.
+mean20, sd = 0.8119, 0.0049
+packing = {"diefill": [], "lammps": [], "liggghts": []}
+for seed in (1, 2, 3):
+    d = f"{work}/diefill-{seed}"
+    region = next(l.split(",") for l in open(f"{d}/regions.csv") if l.startswith("main,"))
+    packing["diefill"].append(float(region[2]))
+    # The measure used below for the engines, on DieFill's last frame, agrees with DieFill's own.
+    import h5py
+    with h5py.File(sorted(glob.glob(f"{d}/frames/*.h5"))[-1]) as f:
+        ours = solid_fraction([(p[0], p[1], r) for p, r in zip(f["particles/position"][:], f["particles/radius"][:])], main)
+    if abs(ours - float(region[2])) > 1e-9:
+        bad.append(f"seed {seed}: the independent measure gives {ours:.9f} on DieFill's frame, DieFill {region[2]}")
+    rows = [l.strip().split(",") for l in open(f"{d}/wall_forces.csv")][1:]
+    die = [r for r in rows if r[2] == "die"][-1]
+    w = weight(f"{work}/lammps-{seed}")
+    loads = {"diefill": -float(die[4]) / w}
+    for engine in ("lammps", "liggghts"):
+        e = f"{work}/{engine}-{seed}"
+        end = atoms(dumps(e)[-1])
+        if len(end) != 200:
+            bad.append(f"{engine} seed {seed}: {len(end)} particles at the end, 200 generated")
+        packing[engine].append(solid_fraction([(a["x"], a["y"], a["radius"]) for a in end], main))
+        row = last_row(f"{e}/wall_forces.txt")
+        # LAMMPS: the walls' forces on the particles, x y z per wall fix; LIGGGHTS: the force on the mesh.
+        loads[engine] = sum(row[1::3]) / w if engine == "lammps" else -row[1] / w
+    for code, load in loads.items():
+        print(f"seed {seed} {code}: main solid fraction {packing[code][-1]:.4f}, walls carry {load:.6f} of the weight")
+        # At rest the walls carry the bed's weight; 2 % is the issue's bound (all codes hold it to 1e-4).
+        if abs(load - 1.0) > 0.02:
+            bad.append(f"seed {seed} {code}: the walls carry {load:.4f} of the weight")
+for code, values in packing.items():
+    for v in values:
+        # Each run lies within 3 standard deviations of DieFill's 20-seed mean.
+        if abs(v - mean20) > 3 * sd:
+            bad.append(f"{code}: main solid fraction {v:.4f} is more than 3 sd from DieFill's {mean20}")
+for engine in ("lammps", "liggghts"):
+    # Means of 3 seeds: their difference has a standard deviation sd sqrt(2/3); 3 of them.
+    diff = sum(packing[engine]) / 3 - sum(packing["diefill"]) / 3
+    print(f"{engine}: mean main solid fraction differs from DieFill's by {diff:+.4f} (bound {3 * sd * math.sqrt(2 / 3):.4f})")
+    if abs(diff) > 3 * sd * math.sqrt(2 / 3):
+        bad.append(f"{engine}: 3-seed mean differs from DieFill's by {diff:+.4f}")
+
+# The impact: falling from rest by h onto the floor (y = 0.06), it rises by
+# e^2 h, less what gravity takes during the contact (g t_c / v, some 1e-3 of
+# e) and the step's error (each code's its own, O(dt): at 120 steps a contact
+# DieFill's e was 0.8 % above LAMMPS's): at 1200 steps a contact each
+# engine's e is compared with DieFill's on the same input. LAMMPS's Tsuji
+# damping is exact for every mass: 0.2 %; LIGGGHTS's is exact at its radius
+# class's middle radius, within 1.2 % of e for this disk: 1.5 %. DieFill's own
+# e is within 0.5 % of the study's.
+def rebound(track):
+    r, y0 = track[0]["radius"], track[0]["y"]
+    floor = 0.06 + r
+    low = min(range(len(track)), key=lambda k: track[k]["y"])
+    apex = max(a["y"] for a in track[low:])
+    return math.sqrt((apex - floor) / (y0 - floor))
+import h5py
+with h5py.File(f"{work}/impact-diefill/history.h5") as h:
+    ys = h["position"][:, 0, 1]
+with h5py.File(sorted(glob.glob(f"{work}/impact-diefill/frames/*.h5"))[0]) as f:
+    radius = f["particles/radius"][0]
+e_ours = rebound([{"y": y, "radius": radius} for y in ys])
+print(f"diefill: one disk rebounds at e = {e_ours:.5f} (study: 0.5)")
+if abs(e_ours - 0.5) > 0.005 * 0.5:
+    bad.append(f"diefill: the impact rebounds at e = {e_ours:.5f}, the study's is 0.5")
+for engine, tol in (("lammps", 0.002), ("liggghts", 0.015)):
+    e = rebound([atoms(f)[0] for f in dumps(f"{work}/impact-{engine}")])
+    print(f"{engine}: one disk rebounds at e = {e:.5f} (DieFill: {e_ours:.5f})")
+    if abs(e - e_ours) > tol * e_ours:
+        bad.append(f"{engine}: the impact rebounds at e = {e:.5f}, DieFill's at {e_ours:.5f}")
+if bad:
+    print("FAIL:\n  " + "\n  ".join(bad))
+    sys.exit(1)
+print("PASS")
+PY
