@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -73,6 +74,35 @@ double liggghts_hertz_restitution(double zeta) {
   return std::exp(beta * std::numbers::pi / std::sqrt(1.0 - beta * beta));
 }
 
+// The die's walls and vents extruded over z, one mesh. In 2D beyond the
+// particles' reach on both sides of z = 0; in 3D over [0, depth], with the
+// front and back as rectangles over the die in the same mesh (a primitive
+// plane's contacts are missing from wall/gran/local, which reports the last
+// mesh wall fix only, and its forces from the mesh's total).
+std::string die_surface(const EngineStudy& s, const geometry::Outline& outline) {
+  const bool planar = s.dimension == 2;
+  const double slab = 1.5 * s.radius_max;
+  std::string stl = geometry::extruded_edges_stl(outline, {geometry::EdgeKind::wall, geometry::EdgeKind::vent}, "die",
+                                                 planar ? -slab : 0.0, planar ? slab : s.depth);
+  if (planar) return stl;
+  const std::string end = "endsolid die\n";
+  stl.resize(stl.size() - end.size());
+  // Over the box's x-y extent exactly: LIGGGHTS deletes mesh elements with a node outside the box.
+  const double x0 = s.box_lo.x(), y0 = s.box_lo.y(), x1 = s.box_hi.x(), y1 = s.box_hi.y();
+  for (const auto& [z, normal] : {std::pair{0.0, -1.0}, std::pair{s.depth, 1.0}}) {
+    // Counter-clockwise seen from outside the die (normal -z at the front, +z at the back).
+    const std::array<std::array<double, 2>, 4> corner =
+        normal < 0 ? std::array<std::array<double, 2>, 4>{{{x0, y0}, {x0, y1}, {x1, y1}, {x1, y0}}}
+                   : std::array<std::array<double, 2>, 4>{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}};
+    for (const auto& tri : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{0, 2, 3}}) {
+      stl += fmt::format("  facet normal 0 0 {}\n    outer loop\n", normal);
+      for (int k : tri) stl += fmt::format("      vertex {} {} {}\n", corner[k][0], corner[k][1], z);
+      stl += "    endloop\n  endfacet\n";
+    }
+  }
+  return stl + end;
+}
+
 }  // namespace
 
 Deck liggghts_deck(const EngineStudy& s, const geometry::Outline& outline) {
@@ -100,11 +130,7 @@ Deck liggghts_deck(const EngineStudy& s, const geometry::Outline& outline) {
   layout.lo = {s.box_lo.x(), s.box_lo.y(), planar ? -slab : -0.5 * s.radius_max};
   layout.hi = {s.box_hi.x(), s.box_hi.y(), planar ? slab : s.depth + 0.5 * s.radius_max};
   deck.files.push_back({"data.diefill", lammps_data_file(s, layout)});
-  // The die's walls and vents extruded, beyond the particles' reach in z.
-  const double z0 = planar ? -0.75 * slab : -0.25 * s.radius_max,
-               z1 = planar ? 0.75 * slab : s.depth + 0.25 * s.radius_max;
-  deck.files.push_back({"die.stl", geometry::extruded_edges_stl(
-                                       outline, {geometry::EdgeKind::wall, geometry::EdgeKind::vent}, "die", z0, z1)});
+  deck.files.push_back({"die.stl", die_surface(s, outline)});
 
   std::string in = fmt::format(
       "# {} for LIGGGHTS-PUBLIC (written for 3.8.0), by `diefill export`: docs/engines.md.\n"
@@ -185,14 +211,7 @@ Deck liggghts_deck(const EngineStudy& s, const geometry::Outline& outline) {
   for (const auto& e : outline.edges()) {
     if (e.kind != geometry::EdgeKind::atmosphere) deck.walls.back().edges.push_back(e.index);
   }
-  if (!planar) {
-    in +=
-        fmt::format("fix dffront all wall/gran model {} primitive type {} zplane 0.0 {}\n", model, wall_type, options);
-    in += fmt::format("fix dfback all wall/gran model {} primitive type {} zplane {:.17g} {}\n", model, wall_type,
-                      s.depth, options);
-    deck.walls.push_back({"dffront", {-1}});
-    deck.walls.push_back({"dfback", {-2}});
-  }
+  if (!planar) deck.walls.back().edges.insert(deck.walls.back().edges.end(), {-1, -2});  // the front and back
   in +=
       fmt::format("fix dfgravity all gravity {:.17g} vector 0.0 -1.0 0.0\nfix dfintegrate all nve/sphere\n", s.gravity);
   // LIGGGHTS 3.8's mesh walls fail with the periodic z that `dimension 2`
