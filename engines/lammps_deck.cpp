@@ -47,7 +47,7 @@ std::string linear_model(const LinearContact& c, const std::string& who) {
   } catch (const std::runtime_error& err) {
     throw std::runtime_error(fmt::format(
         "the {} dashpot (damping ratio {:.4g}, from powder.damping.restitution) cannot be given to LAMMPS's Tsuji "
-        "damping: {}; export a restitution of at least 0.2",
+        "damping: {}; export a restitution of at least 0.234",
         who, c.damping_ratio, err.what()));
   }
   return fmt::format("hooke {:.17g} {:.17g} tangential linear_history {:.17g} 0 {:.17g} damping tsuji limit_damping",

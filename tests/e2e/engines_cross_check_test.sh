@@ -2,7 +2,7 @@
 # ci-small run by DieFill and by its exported LAMMPS and LIGGGHTS decks (seeds
 # 1-3), and one disk's impact in each deck: the engines settle to DieFill's
 # packing and carry its weight, and their dashpots give the study's
-# restitution (docs/engines.md, "Agreement").
+# restitution, linear and Hertz-Mindlin (docs/engines.md, "Agreement").
 #   engines_cross_check_test.sh DIEFILL SOURCE_DIR
 set -u
 diefill=$1 src=$2
@@ -37,6 +37,19 @@ for engine in lammps liggghts; do
     fail "export of the impact to $engine"
   (cd "$work/impact-$engine" && ./run.sh >run.out 2>&1) || fail "$engine impact: $(tail -5 "$work/impact-$engine/run.out")"
 done
+
+# The Hertz-Mindlin law in 3D (LIGGGHTS only): ci-small's powder as E = 1e8 Pa,
+# nu = 0.3 spheres, one sphere's impact in DieFill and in the deck.
+sed -e '/^kn = /d; /^ks = /d' -e 's/^name = "ci-small"/name = "ci-hertz"/' \
+  -e 's/^\[powder\]/[powder]\ncontact_model = "hertz_mindlin"\nyoungs_modulus = 1.0e8\npoisson_ratio = 0.3/' "$study" >"$work/ci-hertz.toml"
+hertz=(--set die.depth=0.03 --set dem.measure.pattern.radius=0.01 --set powder.fill.count=1 --set dem.time_step.fixed=5e-7
+       --set dem.time_step.fixed_cycles=1000000 --set dem.end.time=0.45 --set dem.end.equilibrium=false)
+"$diefill" dem "$work/ci-hertz.toml" "${hertz[@]}" --set dem.output.frame_interval=0.45 --set "dem.history.ids=[0]" \
+  --set dem.history.every=0 --set dem.history.interval=1000 --out "$work/hertz-diefill" --quiet >/dev/null ||
+  fail "diefill dem, the Hertz impact"
+"$diefill" export "$work/ci-hertz.toml" "${hertz[@]}" --set dem.output.frame_interval=0.0005 --to liggghts \
+  --out "$work/hertz-liggghts" >/dev/null || fail "export of the Hertz impact"
+(cd "$work/hertz-liggghts" && ./run.sh >run.out 2>&1) || fail "liggghts Hertz impact: $(tail -5 "$work/hertz-liggghts/run.out")"
 
 PYTHONPATH=$src/tests/lib /usr/bin/python3 - "$work" <<'PY' || exit 1
 import glob, math, os, sys
@@ -127,11 +140,13 @@ def rebound(track):
     apex = max(a["y"] for a in track[low:])
     return math.sqrt((apex - floor) / (y0 - floor))
 import h5py
-with h5py.File(f"{work}/impact-diefill/history.h5") as h:
-    ys = h["position"][:, 0, 1]
-with h5py.File(sorted(glob.glob(f"{work}/impact-diefill/frames/*.h5"))[0]) as f:
-    radius = f["particles/radius"][0]
-e_ours = rebound([{"y": y, "radius": radius} for y in ys])
+def diefill_track(folder):
+    with h5py.File(f"{folder}/history.h5") as h:
+        ys = h["position"][:, 0, 1]
+    with h5py.File(sorted(glob.glob(f"{folder}/frames/*.h5"))[0]) as f:
+        radius = f["particles/radius"][0]
+    return [{"y": y, "radius": radius} for y in ys]
+e_ours = rebound(diefill_track(f"{work}/impact-diefill"))
 print(f"diefill: one disk rebounds at e = {e_ours:.5f} (study: 0.5)")
 if abs(e_ours - 0.5) > 0.005 * 0.5:
     bad.append(f"diefill: the impact rebounds at e = {e_ours:.5f}, the study's is 0.5")
@@ -140,6 +155,14 @@ for engine, tol in (("lammps", 0.002), ("liggghts", 0.015)):
     print(f"{engine}: one disk rebounds at e = {e:.5f} (DieFill: {e_ours:.5f})")
     if abs(e - e_ours) > tol * e_ours:
         bad.append(f"{engine}: the impact rebounds at e = {e:.5f}, DieFill's at {e_ours:.5f}")
+# Hertz: LIGGGHTS's coefficientRestitution is set for DieFill's zeta (its own
+# formula would rebound at 0.55 for 0.5 with a force that never pulls); the
+# contact lasts some 1000 steps: 0.1 %.
+e_ours = rebound(diefill_track(f"{work}/hertz-diefill"))
+e = rebound([atoms(f)[0] for f in dumps(f"{work}/hertz-liggghts")])
+print(f"hertz_mindlin: one sphere rebounds at e = {e_ours:.5f} in DieFill, {e:.5f} in LIGGGHTS (study: 0.5)")
+if abs(e - e_ours) > 0.001 * e_ours or abs(e_ours - 0.5) > 0.005 * 0.5:
+    bad.append(f"hertz_mindlin: the impact rebounds at e = {e:.5f} in LIGGGHTS, {e_ours:.5f} in DieFill")
 if bad:
     print("FAIL:\n  " + "\n  ".join(bad))
     sys.exit(1)
