@@ -28,16 +28,25 @@ Damping read_damping(StudySection s, const ContactLawChoice& law) {
 
 Fill read_fill(StudySection s, const Die& die, const Powder& powder) {
   Fill f;
-  f.region = s.box("region", "the fill region");
-  const double inside = die.outline.area_inside(f.region);
-  if (inside < f.region.area() * (1.0 - 1e-9)) {
-    s.fail("region", fmt::format("the fill region reaches outside the die: only {:.4g} of its {:.4g} m^2 lie "
-                                 "inside the outline. Move it inside.", inside, f.region.area()));
-  }
-  const bool has_count = s.has("count"), has_packing = s.has("packing");
-  if (has_count == has_packing) {
+  const bool has_count = s.has("count"), has_packing = s.has("packing"), has_from = s.has("from");
+  if (has_count && has_packing) {
     s.fail_section("give exactly one of count (number of particles) and packing (area fraction of the fill "
-                   "region to cover with particles; a volume fraction in 3D).");
+                   "region to cover with particles; a volume fraction in 3D); with from, at most one.");
+  }
+  if (!has_count && !has_packing && !has_from) {
+    s.fail_section("give exactly one of count (number of particles) and packing (area fraction of the fill "
+                   "region to cover with particles; a volume fraction in 3D), or from (a file of particles to "
+                   "start from).");
+  }
+  if (has_from) read_fill_from(s, die, powder, f);
+  // With from alone, the region is optional: the box around the file's particles.
+  if (f.region_given) {
+    f.region = s.box("region", "the fill region");
+    const double inside = die.outline.area_inside(f.region);
+    if (inside < f.region.area() * (1.0 - 1e-9)) {
+      s.fail("region", fmt::format("the fill region reaches outside the die: only {:.4g} of its {:.4g} m^2 lie "
+                                   "inside the outline. Move it inside.", inside, f.region.area()));
+    }
   }
   if (has_count) f.count = static_cast<int>(s.integer("count", std::nullopt, 1, 100'000'000, "a particle count >= 1"));
   // Hexagonal packing of equal disks is the densest a plane can hold; in 3D,

@@ -18,7 +18,7 @@ double Powder::mean_sphere_volume() const {
   return 4.0 / 3.0 * M_PI * (a + b) * (a * a + b * b) / 4.0;
 }
 
-int Powder::particle_count(double depth) const {
+int Powder::generated_count(double depth) const {
   if (fill.count) return *fill.count;
   const double packing = fill.packing.value_or(0.0);
   if (depth > 0.0) return static_cast<int>(std::floor(packing * fill.region.area() * depth / mean_sphere_volume()));
@@ -35,8 +35,16 @@ double Study::dem_rest_speed() const {
 }
 
 double Study::solid_area() const {
-  if (die.is_3d()) return particle_count() * powder.mean_sphere_volume() / die.depth;
-  return particle_count() * powder.mean_disk_area();
+  const int generated = powder.generated_count(die.depth);
+  // The file's particles by their own radii, the lattice's by the mean of theirs.
+  double from_file = 0.0;
+  if (powder.fill.initial) {
+    for (const InitialParticle& p : powder.fill.initial->particles) {
+      from_file += die.is_3d() ? 4.0 / 3.0 * M_PI * std::pow(p.radius, 3) : M_PI * p.radius * p.radius;
+    }
+  }
+  if (die.is_3d()) return (generated * powder.mean_sphere_volume() + from_file) / die.depth;
+  return generated * powder.mean_disk_area() + from_file;
 }
 
 const Region* Study::region(const std::string& wanted) const {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -16,6 +17,7 @@
 #include "geometry/cfd_models.hpp"
 #include "geometry/contact_laws.hpp"
 #include "geometry/damping_models.hpp"
+#include "geometry/initial_state.hpp"
 #include "geometry/motion.hpp"
 #include "geometry/outline.hpp"
 
@@ -47,12 +49,24 @@ struct Die {
 // The DEM's gravity, m/s^2, straight down (-y).
 inline constexpr double standard_gravity = 9.81;
 
-// Where the particles start (at rest, without overlap) and how many there are.
+// Where the particles start and how many there are: the particles of a file
+// (from), and lattice particles generated at rest, without overlap, in the
+// region (count or packing), clear of the file's.
 struct Fill {
   Box region;
-  std::optional<int> count;       // exactly one of count and packing is set
+  // Without count or packing, with from alone: no key; the box around the file's particles.
+  bool region_given = true;
+  std::optional<int> count;       // at most one of count and packing is set; one without from
   std::optional<double> packing;  // area fraction of the fill region to cover
-  bool operator==(const Fill&) const = default;
+  std::filesystem::path from;     // absolute; empty: none
+  // The file's particles, read with the study (shared: a Study is copied freely).
+  std::shared_ptr<const InitialState> initial;
+  int file_count() const { return initial ? static_cast<int>(initial->particles.size()) : 0; }
+  // The file's content is its digest: two studies of the same file bytes are equal.
+  bool operator==(const Fill& o) const {
+    return region == o.region && region_given == o.region_given && count == o.count && packing == o.packing &&
+           from == o.from && (initial ? initial->digest : "") == (o.initial ? o.initial->digest : "");
+  }
 };
 
 // Which friction coefficient a particle-wall contact has.
@@ -80,10 +94,13 @@ struct Powder {
   double mean_disk_area() const;
   // Expected sphere volume for radii uniform in [radius_min, radius_max].
   double mean_sphere_volume() const;
-  // Particle count: the given count, or, with a packing, the fill region's
+  // Lattice particles: the given count, or, with a packing, the fill region's
   // area times the packing over the mean disk area (2D, depth 0), or its
-  // volume (area x depth) times the packing over the mean sphere volume (3D).
-  int particle_count(double depth = 0.0) const;
+  // volume (area x depth) times the packing over the mean sphere volume (3D);
+  // none with from alone.
+  int generated_count(double depth = 0.0) const;
+  // Every particle the run starts with: the file's and the lattice's.
+  int particle_count(double depth = 0.0) const { return fill.file_count() + generated_count(depth); }
   bool operator==(const Powder&) const = default;
 };
 

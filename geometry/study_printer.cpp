@@ -134,9 +134,14 @@ std::string to_toml(const Study& s) {
   if (s.die.motion.moves()) root["die"].as_table()->insert("motion", motion_table(s.die.motion));
 
   const Powder& p = s.powder;
-  toml::table fill{{"region", box_table(p.fill.region)}};
+  toml::table fill;
+  if (p.fill.region_given) fill.insert("region", box_table(p.fill.region));  // else derived from the file's particles
   if (p.fill.count) fill.insert("count", *p.fill.count);
   if (p.fill.packing) fill.insert("packing", *p.fill.packing);
+  // The path absolute (the resolved study lies elsewhere), and the digest that
+  // pins the bytes it was resolved with (a resumed run compares it).
+  if (!p.fill.from.empty()) fill.insert("from", p.fill.from.string());
+  if (p.fill.initial) fill.insert("from_digest", p.fill.initial->digest);
   toml::table powder{{"density", p.density}, {"radius_min", p.radius_min}, {"radius_max", p.radius_max},
                      {"friction", p.friction}, {"wall_friction", p.wall_friction},
                      {"wall_friction_rule", std::string(wall_friction_rule_key.word_of(p.wall_friction_rule))},

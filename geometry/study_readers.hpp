@@ -31,6 +31,10 @@ Motion read_motion(StudySection& parent, const std::string& key);
 // [dem.walls.NAME]: sets of walls with a motion, appearing and vanishing at given times.
 std::vector<WallSet> read_wall_sets(StudySection walls);
 Powder read_powder(StudySection powder, const Die& die);
+// powder.fill.from (read_fill_from.cpp): the file's particles into `fill`,
+// checked against the die and the powder; with from alone and no region, the
+// box around them is the fill region.
+void read_fill_from(StudySection& fill, const Die& die, const Powder& powder, Fill& into);
 DemSettings read_dem(StudySection dem, const Powder& powder, const Die& die);
 CfdSettings read_cfd(StudySection cfd, const Die& die);
 CompareSettings read_compare(StudySection compare, const Die& die);
