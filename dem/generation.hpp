@@ -1,10 +1,15 @@
 #pragma once
-// Initial particles: at rest, without overlap, on a triangular lattice in the
-// fill region, filled from the top row down. Radii are uniform in [r_min, r_max]
-// from a seeded std::mt19937_64 through our own uniform mapping, so the same
-// seed gives the same particles on every standard library.
+// Initial particles: those of the file powder.fill.from names, then lattice
+// particles at rest, without overlap, on a triangular lattice in the fill
+// region, filled from the top row down, on the sites clear of the file's.
+// Radii are uniform in [r_min, r_max] from a seeded std::mt19937_64 through our
+// own uniform mapping, so the same seed gives the same particles on every
+// standard library.
+
+#include <Eigen/Core>
 
 #include <cstdint>
+#include <vector>
 
 #include "dem/particles.hpp"
 #include "geometry/study.hpp"
@@ -19,6 +24,14 @@ struct GenerationSpec {
   std::uint64_t seed = 1;
   // Clearance between lattice neighbours and to the outline, as a fraction of radius_min.
   double gap_fraction = 0.1;
+  // Particles already there (a 2D one at z = 0) that the lattice keeps the
+  // same clearance from: a site that would overlap one is skipped.
+  struct Occupied {
+    Eigen::Vector3d centre;
+    double radius = 0.0;
+  };
+  std::vector<Occupied> occupied{};
+  std::int64_t first_id = 0;  // the generated particles' ids count up from it
 };
 
 // Throws std::runtime_error when the region holds fewer lattice sites than
@@ -30,12 +43,14 @@ Particles<2> generate_particles(const geometry::Outline& outline, const Generati
 // outline extruded over z in [0, depth]), kept clear of the front and back.
 Particles<3> generate_particles(const geometry::Outline& outline, const GenerationSpec& spec, double depth);
 
-// The study's fill: study.particle_count() particles, seed study.dem.seed.
+// The study's fill: study.particle_count() particles, seed study.dem.seed: the
+// file's (powder.fill.from; ids 0 to M - 1 in the file's id order, masses from
+// powder.density), then the lattice's (ids from M).
 Particles<2> generate_particles(const Study& study);
 // 3D: spheres in the fill region extruded over the die's depth.
 Particles<3> generate_particles_3d(const Study& study);
 
-// The study's generated powder as solid area in the outline's plane (3D: the
+// The study's initial powder as solid area in the outline's plane (3D: the
 // spheres' volume per metre of depth), m^2: the mass the CFD cases start with
 // over the solid density.
 double generated_solid_area(const Study& study);
