@@ -84,6 +84,8 @@ Study derived_study(const Study& s, const std::string& name, double depth) {
   d.name = s.name + "-" + name;
   d.description = "calibration run (" + name + ") of " + s.name;
   d.powder = s.powder;
+  // The calibration's own bed of the powder, never the study's (powder.fill.from).
+  d.powder.fill = Fill{};
   d.dem.seed = s.dem.seed;
   d.dem.skin = s.dem.skin;
   // The critical step from the first cycle: a fixed start step suits the study's

@@ -63,7 +63,8 @@ void print_start_masses(const Study& s) {
   const char* unit = s.die.is_3d() ? "kg" : "kg/m";
   const double dem_mass = dem_solid * s.powder.density * depth;
   fmt::print("Starting powder mass{}:\n", s.die.is_3d() ? "" : " (per metre of thickness)");
-  fmt::print("  {:<10} {:.6g} {} ({} particles as generated)\n", "DEM", dem_mass, unit, s.particle_count());
+  fmt::print("  {:<10} {:.6g} {} ({} particles as generated{})\n", "DEM", dem_mass, unit, s.particle_count(),
+             s.powder.fill.initial ? " and read" : "");
   const cfd::BlockMesh mesh = cfd::case_cells(s);
   for (const std::string& name : s.cfd.models) {
     const cfd::ModelSetup setup = cfd::find_model(name).setup(s);
@@ -117,6 +118,15 @@ void print_summary(const Study& s, double packing) {
   const Powder& p = s.powder;
   const Box& f = p.fill.region;
   const int count = s.particle_count();
+  // Where the particles come from: the count or packing, and the file's.
+  std::string source = p.fill.count     ? std::string("given as count")
+                       : p.fill.packing ? fmt::format("packing {:g} of the fill region", *p.fill.packing)
+                                        : std::string();
+  if (p.fill.initial) {
+    const int generated = p.generated_count(s.die.depth);
+    source = fmt::format("{} from {} ({}){}", p.fill.file_count(), p.fill.from.string(), p.fill.initial->format,
+                         generated > 0 ? fmt::format(" and {} generated, {}", generated, source) : "");
+  }
   if (s.die.is_3d()) {
     // Spheres in the outline extruded by the depth; the fractions are of volume.
     const double depth = s.die.depth, mean_volume = p.mean_sphere_volume();
@@ -126,18 +136,16 @@ void print_summary(const Study& s, double packing) {
                f.min.y(), f.max.y(), depth, f.area() * depth);
     fmt::print("Powder: radius {:g}-{:g} mm (mean sphere volume {:.4g} m^3), density {:g} kg/m^3\n",
                p.radius_min * 1e3, p.radius_max * 1e3, mean_volume, p.density);
-    fmt::print("Particles: {} spheres ({}), solid volume {:.6g} m^3, {:.3f} of the fill region\n", count,
-               p.fill.count ? "given as count" : fmt::format("packing {:g} of the fill region", *p.fill.packing),
-               count * mean_volume, count * mean_volume / (f.area() * depth));
+    fmt::print("Particles: {} spheres ({}), solid volume {:.6g} m^3, {:.3f} of the fill region\n", count, source,
+               s.solid_area() * depth, s.solid_area() * depth / (f.area() * depth));
   } else {
     const double mean_area = p.mean_disk_area();
     fmt::print("Fill region: [{:g}, {:g}] x [{:g}, {:g}] m  area {:.6g} m^2\n", f.min.x(), f.max.x(), f.min.y(),
                f.max.y(), f.area());
     fmt::print("Powder: radius {:g}-{:g} mm (mean disk area {:.4g} m^2), density {:g} kg/m^3\n", p.radius_min * 1e3,
                p.radius_max * 1e3, mean_area, p.density);
-    fmt::print("Particles: {} ({}), solid area {:.6g} m^2, {:.3f} of the fill region\n", count,
-               p.fill.count ? "given as count" : fmt::format("packing {:g} of the fill region", *p.fill.packing),
-               count * mean_area, count * mean_area / f.area());
+    fmt::print("Particles: {} ({}), solid area {:.6g} m^2, {:.3f} of the fill region\n", count, source,
+               s.solid_area(), s.solid_area() / f.area());
   }
   // In the outline's plane (3D: the solid volume per metre of depth).
   const double solid = s.solid_area();

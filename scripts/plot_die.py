@@ -18,8 +18,11 @@ def main():
         (x0, y0), (x1, y1) = box["min"], box["max"]
         ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, color=f"C{k}", alpha=0.18))
         ax.text(x0 + 0.01 * (x1 - x0), y0 + 0.02 * (y1 - y0), name, color=f"C{k}", fontsize=8)
-    (x0, y0), (x1, y1) = study["powder"]["fill"]["region"]["min"], study["powder"]["fill"]["region"]["max"]
-    ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, hatch="//", edgecolor="tab:orange", label="fill region"))
+    # A study that starts from a file alone (powder.fill.from) may have no fill region.
+    if "region" in study["powder"]["fill"]:
+        (x0, y0), (x1, y1) = study["powder"]["fill"]["region"]["min"], study["powder"]["fill"]["region"]["max"]
+        ax.add_patch(Rectangle((x0, y0), x1 - x0, y1 - y0, fill=False, hatch="//", edgecolor="tab:orange",
+                               label="fill region"))
     draw_die(ax, die_edges(text))
     ax.legend(loc="upper right", fontsize=8)
     ax.set_title(f"{study['study']['name']}: the die, its regions and the fill region", fontsize=10)

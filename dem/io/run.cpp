@@ -57,6 +57,8 @@ bool holds_dem_output(const std::filesystem::path& dir) {
 // stay as they began; anything else (the die, the powder, the seed, the time
 // step) would make a run no uninterrupted run could give.
 bool may_change_on_resume(const std::string& key) {
+  // The initial state's path: its bytes are pinned by powder.fill.from_digest, which may not change.
+  if (key == "powder.fill.from") return true;
   // study.name: a label (the file's name when the study sets none), so a renamed study file still resumes.
   for (const char* prefix : {"study.name", "study.description", "dem.output.checkpoint_interval", "dem.output.checkpoint_wall_seconds",
                              "dem.replicates", "cfd.", "compare.", "metrics."}) {
@@ -162,6 +164,16 @@ nlohmann::json discharge_json(const Study& study, const Simulation<dim>& sim, do
   return json;
 }
 
+// Whether the file the run started from (powder.fill.from) holds other bytes
+// now than when the checkpoint's run began: the study's text may be the same.
+bool initial_state_changed(const std::string& checkpoint_resolved, const Study& study) {
+  if (checkpoint_resolved.empty()) return false;
+  for (const KeyChange& c : study_changes(checkpoint_resolved, to_toml(study))) {
+    if (c.key == "powder.fill.from_digest") return true;
+  }
+  return false;
+}
+
 bool end_limits_changed(const std::string& checkpoint_resolved, const Study& study) {
   for (const KeyChange& c : study_changes(checkpoint_resolved, to_toml(study))) {
     if (c.key.rfind("dem.end.", 0) == 0) return true;
@@ -209,7 +221,7 @@ RunSummary run_dem(const Study& study, const RunOptions& options) {
           "(now a displacement, as LIGGGHTS): run without --resume.");
     }
     book.hertz_shear_history = "displacement";
-    if (book.study_text != study.text) {
+    if (book.study_text != study.text || initial_state_changed(book.study_resolved, study)) {
       refuse_another_trajectory(dir, book.study_resolved, study, book.state.time, book.state.cycle);
     }
     const bool ends_moved = book.study_text != study.text && end_limits_changed(book.study_resolved, study);
