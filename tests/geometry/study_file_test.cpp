@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
 #include "geometry/study_file.hpp"
@@ -535,6 +537,104 @@ TEST(StudyFile, DampingModelsReadTheirOwnKeys) {
                {"powder.damping.coefficient", "applies only to model = \"local\"", "model = \"viscous\"",
                 "remove the key or change model"});
   expect_error(with_damping("coefficient = 1.0"), {"powder.damping.coefficient = 1", "[0, 1)"});
+}
+
+
+// powder.fill.from: a folder holding the study file and its bed, so that the
+// path resolves relative to the study as it does in use.
+struct BedFolder {
+  std::filesystem::path dir = std::filesystem::temp_directory_path() / "diefill-fill-from-test";
+  BedFolder() { std::filesystem::create_directories(dir); }
+  std::filesystem::path study() const { return dir / "bad.toml"; }
+  // A 2D data file of atom_style sphere with one line per atom, "id diameter x y z".
+  void write_bed(const std::vector<std::string>& atoms, const std::string& name = "bed.data") const {
+    std::ofstream out(dir / name);
+    out << "bed\n\n" << atoms.size() << " atoms\n1 atom types\n\nAtoms # sphere\n\n";
+    for (const std::string& a : atoms) {
+      std::istringstream w(a);
+      std::string id, diameter, x, y, z;
+      w >> id >> diameter >> x >> y >> z;
+      out << id << " 1 " << diameter << " 7800 " << x << " " << y << " " << z << "\n";
+    }
+  }
+  // Expects the study to be refused with a message that starts with the study
+  // file and contains every part.
+  void expect_refused(const std::string& text, std::initializer_list<std::string> parts) const {
+    try {
+      parse_study(text, study());
+      ADD_FAILURE() << "no error; expected one mentioning " << *parts.begin();
+    } catch (const StudyError& e) {
+      const std::string message = e.what();
+      EXPECT_EQ(message.rfind(study().string(), 0), 0u) << "message does not start with the study: " << message;
+      for (const std::string& part : parts) {
+        EXPECT_NE(message.find(part), std::string::npos) << "'" << part << "' missing from: " << message;
+      }
+    }
+  }
+};
+
+// Three disks below the fill region, radii 4, 4.5 and 5 mm.
+const std::vector<std::string> kBed = {"2 0.009 0.10 0.05 0", "1 0.008 0.05 0.05 0", "3 0.01 0.15 0.05 0"};
+
+std::string with_from(const std::string& fill_keys) {
+  return replace(kValid, "region = { min = [0, 0.15], max = [0.2, 0.3] }\ncount = 100", fill_keys);
+}
+
+TEST(StudyFile, FillFromAddsTheFilesParticlesToTheCountAndArea) {
+  const BedFolder bed;
+  bed.write_bed(kBed);
+  const Study s = parse_study(
+      with_from("region = { min = [0, 0.15], max = [0.2, 0.3] }\ncount = 100\nfrom = \"bed.data\""), bed.study());
+  EXPECT_EQ(s.powder.fill.from, bed.dir / "bed.data");  // relative to the study file's folder
+  EXPECT_EQ(s.powder.fill.file_count(), 3);
+  EXPECT_EQ(s.particle_count(), 103);
+  EXPECT_EQ(s.powder.generated_count(), 100);
+  // The file's disks by their own radii: pi (4^2 + 4.5^2 + 5^2) mm^2; 1e-15 m^2
+  // is a few roundings of sums of 1e-5 m^2.
+  const double file_area = M_PI * (0.004 * 0.004 + 0.0045 * 0.0045 + 0.005 * 0.005);
+  EXPECT_NEAR(s.solid_area(), 100 * s.powder.mean_disk_area() + file_area, 1e-15);
+  // Printed with its absolute path and digest, it loads back, from elsewhere, to the same study.
+  const std::string printed = to_toml(s);
+  EXPECT_NE(printed.find("from_digest = 'fnv1a64:"), std::string::npos) << printed;
+  EXPECT_EQ(parse_study(printed, "/elsewhere/resolved.toml"), s);
+}
+
+TEST(StudyFile, FillFromAloneNeedsNoRegionNorCount) {
+  const BedFolder bed;
+  bed.write_bed(kBed);
+  const Study s = parse_study(with_from("from = \"bed.data\""), bed.study());
+  EXPECT_EQ(s.particle_count(), 3);
+  EXPECT_FALSE(s.powder.fill.region_given);
+  // The box around the disks: x from 0.05 - 0.004 to 0.15 + 0.005, y 0.05 -+ 0.005.
+  EXPECT_EQ(s.powder.fill.region.min, Vec2(0.05 - 0.004, 0.05 - 0.005));
+  EXPECT_EQ(s.powder.fill.region.max, Vec2(0.15 + 0.005, 0.05 + 0.005));
+  const std::string printed = to_toml(s);
+  EXPECT_EQ(printed.find("fill.region"), std::string::npos) << "a derived region is not a key: " << printed;
+  EXPECT_EQ(parse_study(printed, "/elsewhere/resolved.toml"), s);
+}
+
+TEST(StudyFileErrors, FillFromRefusesABedThatDoesNotFit) {
+  const BedFolder bed;
+  const std::string alone = with_from("from = \"bed.data\"");
+  bed.expect_refused(with_from("from = \"absent.data\""), {"powder.fill.from = 'absent.data'", "no such file"});
+  bed.write_bed({"1 0.008 0.05 0.05 0", "2 0.008 0.25 0.05 0"});
+  bed.expect_refused(alone, {"powder.fill.from", "particle 2 at (0.25, 0.05, 0) lies outside the die outline"});
+  // Centres 8.5 mm apart, radii 4.5 mm: 0.5 mm of overlap, 11 % of the radius.
+  bed.write_bed({"1 0.009 0.05 0.05 0", "2 0.009 0.0585 0.05 0"});
+  bed.expect_refused(alone, {"particles 1 at (0.05, 0.05, 0) and 2 at (0.0585, 0.05, 0) overlap by 0.0005 m", "11.1 %"});
+  bed.write_bed({"1 0.008 0.05 0.05 0.001"});
+  bed.expect_refused(alone, {"particle 1 at (0.05, 0.05, 0.001) lies off the plane z = 0"});
+  bed.write_bed({"1 0.012 0.05 0.05 0"});
+  bed.expect_refused(alone, {"particle 1", "radius 0.006 m, outside the powder's [radius_min, radius_max]"});
+  // 3D: 0 <= z <= depth.
+  bed.write_bed({"1 0.008 0.05 0.05 0.04"});
+  bed.expect_refused(replace(alone, "open_edges = [2]", "open_edges = [2]\ndepth = 0.03"),
+                     {"particle 1 at (0.05, 0.05, 0.04) lies outside the die's depth, 0 <= z <= 0.03 m"});
+  // A file pinned by a resolved study refuses other bytes.
+  bed.write_bed(kBed);
+  bed.expect_refused(with_from("from = \"bed.data\"\nfrom_digest = \"fnv1a64:0:1\""),
+                     {"powder.fill.from_digest", "has changed since this study was resolved"});
+  bed.expect_refused(with_from("count = 100\nfrom = \"bed.data\""), {"powder.fill.region", "missing"});
 }
 
 }  // namespace
