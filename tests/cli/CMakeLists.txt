@@ -21,3 +21,6 @@ set_tests_properties(cli.discharge_sweep PROPERTIES LABELS "e2e" TIMEOUT 300)
 # A narrow outlet that arches (clogged) and the study's 6 d one that flows, 600 disks each.
 add_test(NAME cli.discharge_clog COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/discharge_clog_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.discharge_clog PROPERTIES LABELS "e2e" TIMEOUT 120)
+# powder.fill.from: a run started from another's last frame, counted by check, pinned on resume.
+add_test(NAME cli.fill_from COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/fill_from_test.sh $<TARGET_FILE:diefill> ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.fill_from PROPERTIES LABELS "e2e" TIMEOUT 120)
