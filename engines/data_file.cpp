@@ -14,12 +14,13 @@ std::string lammps_data_file(const EngineStudy& s, const DataFileLayout& layout)
     const EngineParticle& p = s.particles[k];
     out += fmt::format("{} {} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id, layout.type[k], 2.0 * p.radius,
                        layout.density[k], p.position.x(), p.position.y(), p.position.z());
-    moving = moving || !p.velocity.isZero(0.0);
+    moving = moving || !p.velocity.isZero(0.0) || !p.spin.isZero(0.0);
   }
   if (moving) {
     out += "\nVelocities\n\n";
     for (const EngineParticle& p : s.particles) {
-      out += fmt::format("{} {:.17g} {:.17g} {:.17g} 0 0 0\n", p.id, p.velocity.x(), p.velocity.y(), p.velocity.z());
+      out += fmt::format("{} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g} {:.17g}\n", p.id, p.velocity.x(), p.velocity.y(),
+                         p.velocity.z(), p.spin.x(), p.spin.y(), p.spin.z());
     }
   }
   return out;

@@ -1,7 +1,7 @@
 #pragma once
 // The particles as a LAMMPS data file: `Atoms # sphere` lines (atom-ID
 // atom-type diameter density x y z), which LIGGGHTS's atom_style granular
-// reads too, and `Velocities` where a particle moves. Numbers are printed to
+// reads too, and `Velocities` where a particle moves or spins. Numbers are printed to
 // 17 significant digits, so positions and radii read back bit for bit.
 
 #include <Eigen/Core>

@@ -67,6 +67,11 @@ void add_particles(const dem::Particles<dim>& p, EngineStudy& out) {
       e.position[d] = p.position[k][d];
       e.velocity[d] = p.velocity[k][d];
     }
+    if constexpr (dim == 2) {
+      e.spin.z() = p.spin[k];
+    } else {
+      e.spin = p.spin[k];
+    }
     e.radius = p.radius[k];
     out.particles.push_back(e);
     out.min_mass = std::min(out.min_mass, p.mass[k]);

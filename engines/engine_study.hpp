@@ -13,11 +13,13 @@
 
 namespace diefill::engines {
 
-// One particle as the data file holds it (id from 1, as LAMMPS counts).
+// One particle as the data file holds it (id from 1, as LAMMPS counts): the
+// study's initial state, generated or read (powder.fill.from).
 struct EngineParticle {
   long id = 0;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+  Eigen::Vector3d spin = Eigen::Vector3d::Zero();  // rad/s (2D: about z)
   double radius = 0.0;
 };
 

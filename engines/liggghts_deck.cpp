@@ -226,7 +226,7 @@ Deck liggghts_deck(const EngineStudy& s, const geometry::Outline& outline) {
   std::vector<std::string> fix_ids;
   for (const auto& w : deck.walls) fix_ids.push_back(w.id);
   in += liggghts_dump_commands({s.dimension, s.dump_every, "dump", fix_ids});
-  in += "\nrun ${dfsteps}\n";
+  in += "\nrun ${dfsteps}\nwrite_data end.data\n";
   deck.files.push_back({"in.diefill", in});
   return deck;
 }

@@ -2,7 +2,8 @@
 # ci-small run by DieFill and by its exported LAMMPS and LIGGGHTS decks (seeds
 # 1-3), and one disk's impact in each deck: the engines settle to DieFill's
 # packing and carry its weight, and their dashpots give the study's
-# restitution, linear and Hertz-Mindlin (docs/engines.md, "Agreement").
+# restitution, linear and Hertz-Mindlin; their settled beds are at rest in
+# DieFill (docs/engines.md, "Agreement").
 #   engines_cross_check_test.sh DIEFILL SOURCE_DIR
 set -u
 diefill=$1 src=$2
@@ -21,6 +22,16 @@ for seed in 1 2 3; do
       fail "export to $engine, seed $seed"
     (cd "$work/$engine-$seed" && ./run.sh >run.out 2>&1) || fail "$engine, seed $seed: $(tail -5 "$work/$engine-$seed/run.out")"
   done
+done
+
+# Each engine's settled bed (seed 1, its write_data) taken back by DieFill
+# (powder.fill.from): DieFill finds it static, its own equilibrium test (the
+# walls carry the weight within 5e-3 for 0.05 s, no imbalance) passing at once.
+for engine in lammps liggghts; do
+  sed -e '/^\[powder.fill\]/,/^\[dem\]/{/^region = /d; /^count = /d}' -e 's/^name = "ci-small"/name = "from-'$engine'"/' \
+    -e 's|^\[powder.fill\]|[powder.fill]\nfrom = "'"$work/$engine-1/end.data"'"|' "$study" >"$work/from-$engine.toml"
+  "$diefill" dem "$work/from-$engine.toml" --set dem.time_step.fixed_cycles=0 --set dem.end.time=0.3 \
+    --out "$work/from-$engine" --quiet >/dev/null || fail "diefill dem from $engine's end state"
 done
 
 # One disk dropped on the main section's floor, with a step that resolves the
@@ -124,6 +135,15 @@ for engine in ("lammps", "liggghts"):
     print(f"{engine}: mean main solid fraction differs from DieFill's by {diff:+.4f} (bound {3 * sd * math.sqrt(2 / 3):.4f})")
     if abs(diff) > 3 * sd * math.sqrt(2 / 3):
         bad.append(f"{engine}: 3-seed mean differs from DieFill's by {diff:+.4f}")
+
+# The engines' beds in DieFill: at rest at once (the hold is 0.05 s; 0.1 s allows
+# the bed to take up DieFill's slightly different contact forces), all 200 in the die.
+import json
+for engine in ("lammps", "liggghts"):
+    summary = json.load(open(f"{work}/from-{engine}/summary.json"))
+    print(f"{engine}'s bed in DieFill: {summary['end_reason']} at t = {summary['time']:.4f} s, {summary['particles']} particles")
+    if summary["end_reason"] != "equilibrium reached" or summary["time"] > 0.1 or summary["particles"] != 200:
+        bad.append(f"{engine}'s settled bed is not at rest in DieFill: {summary['end_reason']} at {summary['time']:.4f} s")
 
 # The impact: falling from rest by h onto the floor (y = 0.06), it rises by
 # e^2 h, less what gravity takes during the contact (g t_c / v, some 1e-3 of
