@@ -86,18 +86,21 @@ void set_linear(const LinearSprings& springs, const Study& study, EngineStudy& o
   out.linear_particle = {laws.particle.normal.kn, laws.particle.shear.ks, laws.particle.shear.friction, zeta};
   out.linear_wall = {laws.wall.normal.kn, laws.wall.shear.ks, laws.wall.shear.friction, zeta};
   out.pfc_slip = laws.particle.slip_on_spring_force;
-  // DieFill's adaptive step for the lightest particle held by the most
-  // contacts a packing of equal disks (6) or spheres (12) gives it at the
-  // stiffest spring: sqrt(m / sum k) times dem.time_step.safety.
-  const double k_max =
-      std::max({laws.particle.normal.kn, laws.particle.shear.ks, laws.wall.normal.kn, laws.wall.shear.ks});
+  // DieFill's adaptive step (Simulation::critical_time_step, times the
+  // safety) for the lightest particle held by the most contacts a packing of
+  // equal disks (6) or spheres (12) gives it, all of the stiffest spring:
+  // 1 / dt^2 = Z max(k / m, k_s R^2 / I), I / R^2 = f m with the engine's
+  // bodies' f (1/2 for LAMMPS's disks, 2/5 for spheres, LIGGGHTS's 2D too).
+  const double k = std::max({laws.particle.normal.kn, laws.particle.shear.ks, laws.wall.normal.kn, laws.wall.shear.ks});
+  const double ks = std::max(laws.particle.shear.ks, laws.wall.shear.ks);
   const int most_contacts = out.dimension == 2 ? 6 : 12;
-  const double step = study.dem.time_step.safety * std::sqrt(out.min_mass / (most_contacts * k_max));
-  out.time_step = step;
+  const double f = out.dimension == 2 && out.engine == Engine::lammps ? 0.5 : 0.4;
+  const double rate = most_contacts * std::max(k / out.min_mass, ks / (f * out.min_mass));
+  out.time_step = study.dem.time_step.safety / std::sqrt(rate);
   out.time_step_reason = fmt::format(
-      "dem.time_step.safety {:g} x sqrt(m_min / ({} k_max)): DieFill's adaptive step for the lightest particle "
-      "with {} contacts of the stiffest spring",
-      study.dem.time_step.safety, most_contacts, most_contacts);
+      "dem.time_step.safety {:g} / sqrt({} max(k_max / m_min, ks_max / (I/R^2)_min)): DieFill's adaptive step for the "
+      "lightest particle with {} contacts of the stiffest spring (I = {:g} m r^2)",
+      study.dem.time_step.safety, most_contacts, most_contacts, f);
 }
 
 void set_hertz(const HertzMindlinMaterials& m, const Study& study, EngineStudy& out) {
@@ -118,6 +121,18 @@ void set_hertz(const HertzMindlinMaterials& m, const Study& study, EngineStudy& 
   out.time_step = study.dem.time_step.safety * dem::rayleigh_time_step(out.radius_min, out.density, particle);
   out.time_step_reason = fmt::format(
       "dem.time_step.safety {:g} x the Rayleigh step of the smallest particle, as DieFill", study.dem.time_step.safety);
+}
+
+// LIGGGHTS's radius classes (EngineStudy::radius_classes): a particle's mass
+// lies within q^(p/2) of its class's geometric middle (q the classes' radius
+// ratio, m ~ r^p), and the damping ratio, ~ 1/sqrt(m_eff), within q^(p/4): as
+// many classes as hold that to 1 %, at most 32 (atom types).
+void set_radius_classes(EngineStudy& s) {
+  if (s.engine != Engine::liggghts || s.hertz || !(s.radius_max > s.radius_min)) return;
+  const double p = s.dimension == 2 ? 2.0 : 3.0;
+  const double needed = p / 4.0 * std::log(s.radius_max / s.radius_min) / std::log(1.01);
+  s.radius_classes = std::clamp(static_cast<int>(std::ceil(needed)), 1, 32);
+  s.class_damping_error = std::pow(s.radius_max / s.radius_min, p / (4.0 * s.radius_classes)) - 1.0;
 }
 
 // What the engine does otherwise than DieFill for this study: shown in the
@@ -200,6 +215,7 @@ EngineStudy engine_study(const Study& study, Engine engine) {
   out.steps = static_cast<long>(std::ceil(out.end_time / out.time_step - 1e-9));
   out.dump_every = std::max(1L, std::lround(study.dem.output.frame_interval / out.time_step));
   out.skin = study.dem_skin();
+  set_radius_classes(out);
   out.differences = differences_of(study, out);
   return out;
 }

@@ -57,6 +57,12 @@ struct EngineStudy {
   double youngs_modulus = 0.0, poisson_ratio = 0.0, wall_youngs_modulus = 0.0, wall_poisson_ratio = 0.0;
   double restitution = 1.0;
   bool pfc_slip = false;  // stiffness_rule = "pfc": slip against the spring's normal force
+  // LIGGGHTS's linear dashpot is gamma m_eff per atom-type pair: the particles
+  // are put in this many radius classes, equal in ratio (r_max / r_min)^(1/K),
+  // and the damping ratio of any contact is within this relative error of
+  // DieFill's (the class's middle mass against the particle's).
+  int radius_classes = 1;
+  double class_damping_error = 0.0;
 
   double time_step = 0.0;  // s
   long steps = 0;

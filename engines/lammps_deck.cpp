@@ -47,7 +47,8 @@ std::string linear_model(const LinearContact& c, const std::string& who) {
   } catch (const std::runtime_error& err) {
     throw std::runtime_error(fmt::format(
         "the {} dashpot (damping ratio {:.4g}, from powder.damping.restitution) cannot be given to LAMMPS's Tsuji "
-        "damping: {}; export a restitution of at least 0.234",
+        "damping: {}; its polynomial covers restitutions from 0.234 to 0.9995 (and 1, no dashpot) for contacts "
+        "that never pull",
         who, c.damping_ratio, err.what()));
   }
   return fmt::format("hooke {:.17g} {:.17g} tangential linear_history {:.17g} 0 {:.17g} damping tsuji limit_damping",
@@ -105,6 +106,11 @@ Deck lammps_deck(const EngineStudy& s, const geometry::Outline& outline) {
   if (planar)
     in += fmt::format("set type 1 density/disc {:.17g}   # m = rho pi r^2: disks of unit thickness\n", s.density);
   in += fmt::format("neighbor {:.17g} bin\nneigh_modify delay 0 every 1 check yes\n\n", s.skin);
+  in += fmt::format(
+      "# hooke KN DAMP: DAMP is not the study's restitution ({:g}) but the one whose Tsuji polynomial gives\n"
+      "# alpha = 2 zeta = {:.6g}, so that eta_n = alpha sqrt(m_eff kn) is DieFill's dashpot for every pair "
+      "(docs/engines.md).\n",
+      s.restitution, 2.0 * s.linear_particle.damping_ratio);
   in += "pair_style granular\n";
   in += "pair_coeff * * " + linear_model(s.linear_particle, "particle-particle") + "\n\n";
 
@@ -139,14 +145,16 @@ Deck lammps_deck(const EngineStudy& s, const geometry::Outline& outline) {
   }
   in += fmt::format("fix dfloads all ave/time {0} 1 {0}{1} file wall_forces.txt   # on the particles, N{2}\n\n",
                     s.dump_every, loads, planar ? " per metre" : "");
-  in += "thermo_style custom step time atoms ke\n";
+  in += "compute dfrot all erotate/sphere\nthermo_style custom step time atoms ke c_dfrot\n";
   in += fmt::format("thermo {}\nthermo_modify lost ignore norm no\n", s.dump_every);
   if (planar) in += "compute_modify thermo_temp dynamic/dof yes\n";
   in += "\n";
   std::vector<std::string> fix_ids;
   for (const auto& w : deck.walls) fix_ids.push_back(w.id);
   in += lammps_dump_commands({s.dimension, s.dump_every, "dump", fix_ids});
-  in += "\nrun ${dfsteps}\nwrite_data end.data\n";
+  // The end state: a data file (powder.fill.from can start a study from it) and a
+  // restart, which also keeps the contacts' shear history.
+  in += "\nrun ${dfsteps}\nwrite_data end.data\nwrite_restart end.restart\n";
   deck.files.push_back({"in.diefill", in});
   return deck;
 }

@@ -18,11 +18,10 @@ namespace {
 
 // LIGGGHTS's hooke/stiffness dashpot is gamma m_eff per atom-type pair, where
 // DieFill's is 2 zeta sqrt(kn m_eff) for every pair: exact for one m_eff
-// only. The particles are put in radius classes, each an atom type, and each
-// type pair gets the gamma of its classes' middle radii (the walls are the
-// last type; a wall's m_eff is the particle's mass).
-constexpr int radius_classes = 8;
-
+// only. The particles are put in radius classes of equal radius ratio
+// (EngineStudy::radius_classes), each an atom type, and each type pair gets
+// the gamma of its classes' geometric middle radii (the walls are the last
+// type; a wall's m_eff is the particle's mass).
 struct Classes {
   int count = 1;
   std::vector<double> mass;  // of each class's middle radius (kg per metre in 2D)
@@ -35,14 +34,15 @@ double particle_mass(const EngineStudy& s, double r) {
 
 Classes radius_classes_of(const EngineStudy& s) {
   Classes c;
-  const double span = s.radius_max - s.radius_min;
-  c.count = span > 0.0 ? radius_classes : 1;
+  c.count = s.radius_classes;
+  const double ratio = s.radius_max > s.radius_min ? std::log(s.radius_max / s.radius_min) : 0.0;
   for (int k = 0; k < c.count; ++k) {
-    c.mass.push_back(particle_mass(s, s.radius_min + (k + 0.5) / c.count * span));
+    c.mass.push_back(particle_mass(s, s.radius_min * std::exp((k + 0.5) / c.count * ratio)));
   }
   for (const auto& p : s.particles) {
     const int k =
-        span > 0.0 ? std::clamp(static_cast<int>((p.radius - s.radius_min) / span * c.count), 0, c.count - 1) : 0;
+        ratio > 0.0 ? std::clamp(static_cast<int>(std::log(p.radius / s.radius_min) / ratio * c.count), 0, c.count - 1)
+                    : 0;
     c.type.push_back(k + 1);
   }
   return c;
@@ -144,6 +144,7 @@ Deck liggghts_deck(const EngineStudy& s, const geometry::Outline& outline) {
   in += fmt::format("\nvariable dfsteps index {}   # override: -var dfsteps N\n", s.steps);
   in +=
       "atom_style granular\natom_modify map array\nboundary f f f\nnewton off\ncommunicate single vel yes\nunits si\n";
+  if (planar) in += "processors * * 1   # the 2D study's thin slab: no split along z\n";
   in += "read_data data.diefill\n";
   in += fmt::format("neighbor {:.17g} bin\nneigh_modify delay 0\n\n", s.skin);
 
@@ -221,12 +222,14 @@ Deck liggghts_deck(const EngineStudy& s, const geometry::Outline& outline) {
   in += fmt::format(
       "fix dfloads all ave/time {0} 1 {0} f_dfmesh[1] f_dfmesh[2] f_dfmesh[3] file wall_forces.txt   # on the mesh\n",
       s.dump_every);
-  in +=
-      fmt::format("thermo_style custom step atoms ke\nthermo {}\nthermo_modify lost ignore norm no\n\n", s.dump_every);
+  in += fmt::format(
+      "compute dfrot all erotate/sphere\nthermo_style custom step atoms ke c_dfrot\nthermo {}\n"
+      "thermo_modify lost ignore norm no\n\n",
+      s.dump_every);
   std::vector<std::string> fix_ids;
   for (const auto& w : deck.walls) fix_ids.push_back(w.id);
   in += liggghts_dump_commands({s.dimension, s.dump_every, "dump", fix_ids});
-  in += "\nrun ${dfsteps}\nwrite_data end.data\n";
+  in += "\nrun ${dfsteps}\nwrite_data end.data\nwrite_restart end.restart\n";
   deck.files.push_back({"in.diefill", in});
   return deck;
 }

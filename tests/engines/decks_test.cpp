@@ -126,23 +126,50 @@ TEST(EngineDecks, LammpsDampingIsDieFillsDampingRatio) {
 
 // LIGGGHTS: gamman is gamma per unit m_eff per type pair; for two particles of
 // the first class's middle radius r1 (2D: disks, m = rho pi r^2), DieFill's
-// dashpot gives gamma = 2 zeta sqrt(kn / (m1 / 2)); at a wall m_eff = m1.
+// dashpot gives gamma = 2 zeta sqrt(kn / (m1 / 2)); at a wall m_eff = m1. The
+// classes are equal in radius ratio, as many as keep every particle's wall
+// damping ratio, zeta sqrt(m / m_class), within 1 % of DieFill's zeta.
 TEST(EngineDecks, LiggghtsDampingIsDieFillsAtTheClassesMiddleRadii) {
   const Study s = study("ci-small");
   const EngineStudy es = engine_study(s, Engine::liggghts);
   const Deck deck = liggghts_deck(es, s.die.outline);
+  const int k = es.radius_classes, types = k + 1;
+  // 2D: zeta ~ m^(-1/2) ~ 1/r, so the classes' ratio q must have q^(1/2) <= 1.01.
+  EXPECT_EQ(k, static_cast<int>(std::ceil(0.5 * std::log(es.radius_max / es.radius_min) / std::log(1.01))));
   const auto words = line_words(file_text(deck, "in.diefill"), "fix dfm3 all property/global gamman");
-  ASSERT_EQ(words.size(), 7u + 81u);  // 8 classes and the wall type: 9 x 9
-  EXPECT_EQ(words[6], "9");
+  ASSERT_EQ(words.size(), 7u + static_cast<std::size_t>(types * types));
+  EXPECT_EQ(words[6], std::to_string(types));
   const double zeta = dem::damping_ratio_from_restitution(0.5);
-  const double r1 = es.radius_min + (es.radius_max - es.radius_min) / 16.0;
+  const double r1 = es.radius_min * std::pow(es.radius_max / es.radius_min, 0.5 / k);
   const double m1 = 7800.0 * std::numbers::pi * r1 * r1;
-  EXPECT_NEAR(std::stod(words[7]), 2.0 * zeta * std::sqrt(1e8 / (0.5 * m1)), 1e-9 * std::stod(words[7]));
-  EXPECT_NEAR(std::stod(words[7 + 8]), 2.0 * zeta * std::sqrt(1e8 / m1), 1e-9 * std::stod(words[7 + 8]));
+  const double gamma_pair = std::stod(words[7]), gamma_wall = std::stod(words[7 + static_cast<std::size_t>(k)]);
+  EXPECT_NEAR(gamma_pair, 2.0 * zeta * std::sqrt(1e8 / (0.5 * m1)), 1e-9 * gamma_pair);
+  EXPECT_NEAR(gamma_wall, 2.0 * zeta * std::sqrt(1e8 / m1), 1e-9 * gamma_wall);
+  // Every particle's damping ratio at a wall, gamma_class m / (2 sqrt(kn m)), within 1 % of zeta.
+  std::istringstream atoms_in(file_text(deck, "data.diefill"));
+  std::string row;
+  while (std::getline(atoms_in, row) && row.rfind("Atoms", 0) != 0) {
+  }
+  std::getline(atoms_in, row);
+  const auto gamma_words = line_words(file_text(deck, "in.diefill"), "fix dfm3 all property/global gamman");
+  double worst = 0.0;
+  for (std::size_t n = 0; n < es.particles.size(); ++n) {
+    ASSERT_TRUE(std::getline(atoms_in, row));
+    std::istringstream w(row);
+    double id = 0, type = 0, diameter = 0;
+    w >> id >> type >> diameter;
+    const double r = 0.5 * diameter, m = 7800.0 * std::numbers::pi * r * r;
+    const auto t = static_cast<std::size_t>(type);
+    const double gamma =
+        std::stod(gamma_words[7 + (t - 1) * static_cast<std::size_t>(types) + static_cast<std::size_t>(k)]);
+    worst = std::max(worst, std::abs(gamma * m / (2.0 * std::sqrt(1e8 * m)) / zeta - 1.0));
+  }
+  EXPECT_LE(worst, 0.01);
+  EXPECT_LE(worst, es.class_damping_error * (1.0 + 1e-9));
   // 2D runs in 3D with the spheres held in z = 0, masses the disks': density 3 rho / (4 r).
   EXPECT_NE(file_text(deck, "in.diefill").find("fix dfplane all setforce NULL NULL 0.0"), std::string::npos);
   std::istringstream data(file_text(deck, "data.diefill"));
-  std::string line;
+  std::string line;  // the first particle's line
   while (std::getline(data, line) && line.rfind("Atoms", 0) != 0) {
   }
   std::getline(data, line);
