@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <unordered_map>
@@ -36,11 +37,20 @@ fs::path dump_file(const EngineDump& d, const std::string& kind, long step) {
   return d.dir / d.manifest.dump_folder / fmt::format("{}.{}.dump", kind, step);
 }
 
-// Refuses the dumps of another study: the die, the powder or the particle count differ.
+// Refuses the dumps of another study: the die, the powder, the particle count
+// differ, or what the deck was made of: the seed (another generated bed), the
+// end time, the time step, the dump interval, the skin.
 void refuse_another_study(const fs::path& manifest_file, const engines::ExportManifest& m, const Study& study) {
   std::vector<std::string> differ;
+  const auto matters = [](const std::string& key) {
+    for (const char* prefix :
+         {"die.", "powder.", "dem.seed", "dem.end.time", "dem.time_step.", "dem.output.frame_interval", "dem.skin"}) {
+      if (key.starts_with(prefix)) return true;
+    }
+    return false;
+  };
   for (const KeyChange& c : study_changes(m.study_resolved, to_toml(study))) {
-    if (c.key.starts_with("die.") || c.key.starts_with("powder.")) {
+    if (matters(c.key)) {
       differ.push_back(fmt::format("{}: {} in the export, {} now", c.key, c.before, c.after));
     }
   }
@@ -298,20 +308,25 @@ void read_frame(const EngineDump& d, const Study& study, long step, DemFrame& fr
   b.period_z = d.manifest.periodic_z ? d.manifest.depth : 0.0;
   b.read_particles(read_dump_table(frame.path));
   const bool lammps = d.manifest.engine == Engine::lammps;
-  // Pairs and walls: a step without a pair dump has none written (an older deck); a
-  // wall dump must be there for each wall the deck dumps.
-  const fs::path pairs = dump_file(d, "pairs", step);
-  if (fs::exists(pairs)) {
-    const DumpTable t = read_dump_table(pairs);
-    lammps ? b.read_lammps_pairs(t) : b.read_liggghts_pairs(t);
-  }
-  if (lammps) {
-    for (const engines::WallFix& fix : d.manifest.walls) {
-      const fs::path walls = dump_file(d, "walls-" + fix.id, step);
-      if (fs::exists(walls)) b.read_lammps_walls(read_dump_table(walls), fix);
+  // The deck dumps the pairs and every wall's contacts at each particle dump
+  // (an empty file where there are none): a missing one is a run cut short or
+  // a damaged folder, whose frame would silently lack those contacts.
+  const auto need = [&](const fs::path& file) {
+    if (!fs::exists(file)) {
+      throw std::runtime_error(fmt::format(
+          "{}: missing, though {} is there: the deck writes both at every dump step; the run was cut short or the "
+          "folder damaged (run the deck again)",
+          file.string(), frame.path.filename().string()));
     }
-  } else if (const fs::path walls = dump_file(d, "walls", step); fs::exists(walls)) {
-    b.read_liggghts_walls(read_dump_table(walls));
+    return read_dump_table(file);
+  };
+  const DumpTable pairs = need(dump_file(d, "pairs", step));
+  lammps ? b.read_lammps_pairs(pairs) : b.read_liggghts_pairs(pairs);
+  if (lammps) {
+    for (const engines::WallFix& fix : d.manifest.walls)
+      b.read_lammps_walls(need(dump_file(d, "walls-" + fix.id, step)), fix);
+  } else {
+    b.read_liggghts_walls(need(dump_file(d, "walls", step)));
   }
   particles = std::move(b.particles);
   contacts = std::move(b.contacts);
@@ -376,6 +391,16 @@ EngineDump open_engine_dump(const fs::path& dir, Engine engine, const Study& stu
     throw std::runtime_error(
         fmt::format("{}: no particle dumps (particles.STEP.dump): run the deck in {} with {} first", folder.string(),
                     dir.string(), engine_title(engine)));
+  }
+  // The deck dumps every dump_every steps to its last: an earlier last dump is a
+  // run that has not finished (or stopped: its log says why).
+  if (d.steps.back() + d.manifest.dump_every <= d.manifest.steps) {
+    std::fprintf(stderr,
+                 "warning: %s: the last dump is at step %ld of the deck's %ld (t = %.4g of %.4g s): the %s run did not "
+                 "finish (see its log); its last dump is what is compared\n",
+                 folder.string().c_str(), d.steps.back(), d.manifest.steps,
+                 static_cast<double>(d.steps.back()) * d.manifest.time_step,
+                 static_cast<double>(d.manifest.steps) * d.manifest.time_step, engine_title(engine).c_str());
   }
   return d;
 }

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -96,6 +97,31 @@ std::string lammps_wall_columns(const std::string& fix) {
   return c;
 }
 
+// The folder as a finished run leaves it: at every particle dump the deck also
+// writes the pairs and each wall's contacts, empty where there are none.
+fs::path completed(const fs::path& dir) {
+  const engines::ExportManifest m = engines::read_manifest(dir / "diefill-export.json");
+  for (const auto& entry : fs::directory_iterator(dir / "dump")) {
+    const std::string name = entry.path().filename().string();
+    if (!name.starts_with("particles.")) continue;
+    const long step = std::strtol(name.c_str() + std::string("particles.").size(), nullptr, 10);
+    std::string at = ".";  // built by appends: GCC 12 warns falsely (-Wrestrict) on "." + std::string
+    at += std::to_string(step);
+    at += ".dump";
+    auto ensure = [&](const std::string& file, const std::string& item, const std::string& columns) {
+      if (!fs::exists(dir / "dump" / file)) write(dir / "dump" / file, header(step, 0, item, columns));
+    };
+    if (m.engine == Engine::lammps) {
+      ensure("pairs" + at, "ENTRIES", lammps_pair_columns());
+      for (const auto& fix : m.walls) ensure("walls-" + fix.id + at, "ATOMS", lammps_wall_columns(fix.id));
+    } else {
+      ensure("pairs" + at, "ENTRIES", liggghts_columns("dfpair"));
+      ensure("walls" + at, "ENTRIES", liggghts_columns("dfwallc"));
+    }
+  }
+  return dir;
+}
+
 fs::path lammps_2d(const std::string& name, const Study& study) {
   const fs::path dir = export_folder(name, study, Engine::lammps, {{"dfwall0", {0}}, {"dfwall1", {1, 3}}});
   write_particles(dir, 0);
@@ -109,7 +135,7 @@ fs::path lammps_2d(const std::string& name, const Study& study) {
         header(10, 1, "ATOMS", lammps_wall_columns("dfwall0")) + "1 1 0.1 3 0 0.004 0 0 0.003\n");
   write(dir / "dump/walls-dfwall1.10.dump", header(10, 2, "ATOMS", lammps_wall_columns("dfwall1")) +
                                                 "2 1 -0.5 0 0 0.02 0.003 0 0.003\n3 0 0 0 0 0 0 0 0\n");
-  return dir;
+  return completed(dir);
 }
 
 fs::path liggghts_2d(const std::string& name, const Study& study) {
@@ -123,7 +149,7 @@ fs::path liggghts_2d(const std::string& name, const Study& study) {
   write(dir / "dump/walls.10.dump", header(10, 2, "ENTRIES", liggghts_columns("dfwallc")) +
                                         "0.004 0 0 0.004 0.003 0 0 1 1 0.1 3 0\n"
                                         "0.02 0.003 0 0.018 0.003 0 0 3 2 -0.5 0 0\n");
-  return dir;
+  return completed(dir);
 }
 
 const dem::ContactRecord<2>* find(const DemFrame& f, bool wall, int64_t i) {
@@ -173,7 +199,7 @@ std::string message_of(const std::function<void()>& f) {
 // The message reading the last dumped step of a LAMMPS export gives.
 std::string lammps_read_error(const fs::path& dir, const Study& study) {
   return message_of([&] {
-    const compare::EngineDump dump = compare::open_engine_dump(dir, Engine::lammps, study);
+    const compare::EngineDump dump = compare::open_engine_dump(completed(dir), Engine::lammps, study);
     compare::read_engine_frame(dump, study, dump.steps.size() - 1);
   });
 }
@@ -183,7 +209,7 @@ std::string lammps_read_error(const fs::path& dir, const Study& study) {
 TEST(EngineDump, LammpsTwoDimensionalDumpsReadAsWorkedOutByHand) {
   const Study study = box_study();
   const fs::path dir = lammps_2d("lammps-2d", study);
-  const compare::EngineDump dump = compare::open_engine_dump(dir, Engine::lammps, study);
+  const compare::EngineDump dump = compare::open_engine_dump(completed(dir), Engine::lammps, study);
   ASSERT_EQ(dump.steps, (std::vector<long>{0, 10}));
   const DemFrame f = compare::read_engine_frame(dump, study, 1);
   EXPECT_EQ(f.dimension, 2);
@@ -226,7 +252,8 @@ TEST(EngineDump, ThreeDimensionalFrontWallAndPeriodicPairs) {
   write_particles(dir, 0, 0.003, 0.005);
   write(dir / "dump/walls.0.dump",
         header(0, 1, "ENTRIES", liggghts_columns("dfwallc")) + "0.004 0.003 0 0.004 0.003 0.003 0 7 1 0 0 2\n");
-  DemFrame f = compare::read_engine_frame(compare::open_engine_dump(dir, Engine::liggghts, walled), walled, 0);
+  DemFrame f =
+      compare::read_engine_frame(compare::open_engine_dump(completed(dir), Engine::liggghts, walled), walled, 0);
   ASSERT_EQ(f.dimension, 3);
   ASSERT_EQ(f.contacts_3d.size(), 1u);
   EXPECT_EQ(f.contacts_3d[0].id_j_or_wall, 4);
@@ -243,7 +270,7 @@ TEST(EngineDump, ThreeDimensionalFrontWallAndPeriodicPairs) {
                                            "3 1 0.003 0.002 0.004 0.003 0.029 0 0 0 0 0 0 0 0 0\n");
   write(dir / "dump/pairs.0.dump",
         header(0, 1, "ENTRIES", liggghts_columns("dfpair")) + "0.004 0.003 0.001 0.004 0.003 0.029 1 3 1 0 0 2\n");
-  f = compare::read_engine_frame(compare::open_engine_dump(dir, Engine::liggghts, periodic), periodic, 0);
+  f = compare::read_engine_frame(compare::open_engine_dump(completed(dir), Engine::liggghts, periodic), periodic, 0);
   EXPECT_DOUBLE_EQ(f.period_z, 0.03);
   ASSERT_EQ(f.contacts_3d.size(), 1u);
   EXPECT_NEAR(f.contacts_3d[0].normal.z(), -1.0, kTol);
@@ -301,4 +328,17 @@ TEST(EngineDump, BadInputIsRefusedNamingWhatAndWhere) {
   write(lacking / "dump/particles.10.dump",
         header(10, 1, "ATOMS", kParticleColumns) + "1 1 0.003 0.002 0.004 0.003 0 0 0 0 0 0 0 0 0 0\n");
   EXPECT_TRUE(contains(lammps_read_error(lacking, study), {"pairs.10.dump", "particle 3", "lacks"}));
+  // A wall's contacts missing at a dumped step (a run cut short): refused, not read as no contacts.
+  const fs::path no_wall = lammps_2d("no-wall", study);
+  fs::remove(no_wall / "dump/walls-dfwall0.10.dump");
+  EXPECT_TRUE(contains(message_of([&] {
+                         const compare::EngineDump dump = compare::open_engine_dump(no_wall, Engine::lammps, study);
+                         compare::read_engine_frame(dump, study, dump.steps.size() - 1);
+                       }),
+                       {"walls-dfwall0.10.dump", "missing", "cut short"}));
+  // The dumps of another seed's bed, or of a run to another end time: another study.
+  const Study seeded = box_study({{"dem.seed", "7"}});
+  EXPECT_TRUE(
+      contains(message_of([&] { compare::open_engine_dump(lammps_2d("other-seed", seeded), Engine::lammps, study); }),
+               {"another study", "dem.seed"}));
 }
