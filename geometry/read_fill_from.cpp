@@ -7,6 +7,7 @@
 #include <cmath>
 #include <unordered_map>
 
+#include "geometry/segment.hpp"
 #include "geometry/study_readers.hpp"
 
 namespace diefill::geometry {
@@ -21,6 +22,14 @@ constexpr double overlap_tolerance = 0.05;
 
 std::string where(const InitialParticle& p) {
   return fmt::format("({:g}, {:g}, {:g})", p.position.x(), p.position.y(), p.position.z());
+}
+
+// A periodic depth repeats along z: a file's atom that crossed it (LAMMPS's
+// write_data adds the image flag, so z may lie a period or more out) is put
+// back into [0, depth), as the run puts centres back.
+void wrap_periodic_depth(InitialState& s, const Die& die) {
+  if (!die.is_3d() || !die.periodic_depth) return;
+  for (InitialParticle& p : s.particles) p.position.z() -= die.depth * std::floor(p.position.z() / die.depth);
 }
 
 // Each particle in the die: in 2D in the outline's plane (z = 0 within
@@ -56,6 +65,37 @@ void check_places(const InitialState& s, const Die& die, const Powder& powder) {
     }
     if (!die.outline.contains(Vec2(p.position.x(), p.position.y()))) {
       throw InitialStateError(fmt::format("particle {} at {} lies outside the die outline", p.id, where(p)));
+    }
+  }
+}
+
+// No particle overlaps a wall (a wall or vent edge, in 3D also the front and
+// back walls) by more than the pair tolerance: a bed laid over the die's walls
+// would be shot off them at its first step.
+void check_wall_overlaps(const InitialState& s, const Die& die) {
+  for (const InitialParticle& p : s.particles) {
+    const Vec2 c(p.position.x(), p.position.y());
+    const double allowed = overlap_tolerance * p.radius;
+    for (const Edge& e : die.outline.edges()) {
+      if (e.kind == EdgeKind::atmosphere) continue;
+      const double overlap = p.radius - distance_to_segment(c, e.a, e.b);
+      if (overlap > allowed) {
+        throw InitialStateError(fmt::format(
+            "particle {} at {} overlaps the die's edge {} ({:g}, {:g})-({:g}, {:g}) by {:.4g} m, {:.3g} % of its "
+            "radius; at most {:g} % is a contact of a settled bed",
+            p.id, where(p), e.index, e.a.x(), e.a.y(), e.b.x(), e.b.y(), overlap, 100.0 * overlap / p.radius,
+            100.0 * overlap_tolerance));
+      }
+    }
+    if (die.is_3d() && !die.periodic_depth) {
+      const double overlap = p.radius - std::min(p.position.z(), die.depth - p.position.z());
+      if (overlap > allowed) {
+        throw InitialStateError(
+            fmt::format("particle {} at {} overlaps the {} wall by {:.4g} m, {:.3g} % of its "
+                        "radius; at most {:g} % is a contact of a settled bed",
+                        p.id, where(p), p.position.z() < 0.5 * die.depth ? "front" : "back", overlap,
+                        100.0 * overlap / p.radius, 100.0 * overlap_tolerance));
+      }
     }
   }
 }
@@ -114,7 +154,9 @@ void read_fill_from(StudySection& s, const Die& die, const Powder& powder, Fill&
       std::filesystem::absolute(std::filesystem::path(s.context().file).parent_path() / written).lexically_normal();
   try {
     InitialState state = read_initial_state(fill.from);
+    wrap_periodic_depth(state, die);
     check_places(state, die, powder);
+    check_wall_overlaps(state, die);
     check_overlaps(state);
     fill.initial = std::make_shared<const InitialState>(std::move(state));
   } catch (const InitialStateError& e) {

@@ -613,6 +613,19 @@ TEST(StudyFile, FillFromAloneNeedsNoRegionNorCount) {
   EXPECT_EQ(parse_study(printed, "/elsewhere/resolved.toml"), s);
 }
 
+// A periodic depth: an atom written a period out (LAMMPS's write_data adds the
+// image flag) is put back into [0, depth), where the run would put it.
+TEST(StudyFile, FillFromWrapsAPeriodicDepth) {
+  const BedFolder bed;
+  bed.write_bed({"1 0.008 0.05 0.05 0.04", "2 0.008 0.1 0.05 -0.015"});
+  const Study s = parse_study(replace(with_from("from = \"bed.data\""), "open_edges = [2]",
+                                      "open_edges = [2]\ndepth = 0.03\nfront_back = \"periodic\""),
+                              bed.study());
+  ASSERT_EQ(s.powder.fill.file_count(), 2);
+  EXPECT_NEAR(s.powder.fill.initial->particles[0].position.z(), 0.01, 1e-15);
+  EXPECT_NEAR(s.powder.fill.initial->particles[1].position.z(), 0.015, 1e-15);
+}
+
 TEST(StudyFileErrors, FillFromRefusesABedThatDoesNotFit) {
   const BedFolder bed;
   const std::string alone = with_from("from = \"bed.data\"");
@@ -630,6 +643,13 @@ TEST(StudyFileErrors, FillFromRefusesABedThatDoesNotFit) {
   bed.write_bed({"1 0.008 0.05 0.05 0.04"});
   bed.expect_refused(replace(alone, "open_edges = [2]", "open_edges = [2]\ndepth = 0.03"),
                      {"particle 1 at (0.05, 0.05, 0.04) lies outside the die's depth, 0 <= z <= 0.03 m"});
+  // A disk reaching 2 mm into the left wall (edge 3), or a sphere 3 mm into the front wall:
+  // a bed laid over the walls, refused at the pairs' 5 %.
+  bed.write_bed({"1 0.008 0.002 0.05 0"});
+  bed.expect_refused(alone, {"particle 1 at (0.002, 0.05, 0) overlaps the die's edge 3", "by 0.002 m, 50 %"});
+  bed.write_bed({"1 0.008 0.05 0.05 0.001"});
+  bed.expect_refused(replace(alone, "open_edges = [2]", "open_edges = [2]\ndepth = 0.03"),
+                     {"particle 1 at (0.05, 0.05, 0.001) overlaps the front wall by 0.003 m"});
   // A file pinned by a resolved study refuses other bytes.
   bed.write_bed(kBed);
   bed.expect_refused(with_from("from = \"bed.data\"\nfrom_digest = \"fnv1a64:0:1\""),
