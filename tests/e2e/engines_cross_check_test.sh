@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # ci-small run by DieFill and by its exported LAMMPS and LIGGGHTS decks (seeds
-# 1-3), and one disk's impact in each deck: the engines settle to DieFill's
+# 1-3), one disk's impact and two disks' collision in each deck: the engines settle to DieFill's
 # packing and carry its weight, and their dashpots give the study's
 # restitution, linear and Hertz-Mindlin; their settled beds are at rest in
 # DieFill (docs/engines.md, "Agreement").
@@ -62,6 +62,42 @@ hertz=(--set die.depth=0.03 --set dem.measure.pattern.radius=0.01 --set powder.f
   --out "$work/hertz-liggghts" >/dev/null || fail "export of the Hertz impact"
 (cd "$work/hertz-liggghts" && ./run.sh >run.out 2>&1) || fail "liggghts Hertz impact: $(tail -5 "$work/hertz-liggghts/run.out")"
 
+# Two disks of different radius classes (4.1 and 4.9 mm) meeting head on at
+# 2 m/s in the main section (powder.fill.from, velocities in the data file):
+# the pair dashpot, where LIGGGHTS's classes' gamma stands in for DieFill's.
+cat >"$work/pair.data" <<'DATA'
+two disks meeting head on
+
+2 atoms
+1 atom types
+
+0 0.16 xlo xhi
+0 0.38 ylo yhi
+-0.005 0.005 zlo zhi
+
+Atoms # sphere
+
+1 1 0.0082 7800 0.03 0.10 0
+2 1 0.0098 7800 0.06 0.10 0
+
+Velocities
+
+1 1 0 0 0 0 0
+2 -1 0 0 0 0 0
+DATA
+sed -e '/^\[powder.fill\]/,/^\[dem\]/{/^region = /d; /^count = /d}' -e 's/^name = "ci-small"/name = "pair"/' \
+  -e 's|^\[powder.fill\]|[powder.fill]\nfrom = "'"$work/pair.data"'"|' "$study" >"$work/pair.toml"
+pair=(--set dem.time_step.fixed=2e-7 --set dem.time_step.fixed_cycles=1000000 --set dem.end.time=0.03
+      --set dem.end.equilibrium=false)
+"$diefill" dem "$work/pair.toml" "${pair[@]}" --set dem.output.frame_interval=0.03 --set "dem.history.ids=[0, 1]" \
+  --set dem.history.every=0 --set dem.history.interval=500 --out "$work/pair-diefill" --quiet >/dev/null ||
+  fail "diefill dem, the pair"
+for engine in lammps liggghts; do
+  "$diefill" export "$work/pair.toml" "${pair[@]}" --set dem.output.frame_interval=0.0001 --to $engine \
+    --out "$work/pair-$engine" >/dev/null || fail "export of the pair to $engine"
+  (cd "$work/pair-$engine" && ./run.sh >run.out 2>&1) || fail "$engine pair: $(tail -5 "$work/pair-$engine/run.out")"
+done
+
 PYTHONPATH=$src/tests/lib /usr/bin/python3 - "$work" <<'PY' || exit 1
 import glob, math, os, sys
 from disk_box import solid_fraction
@@ -92,24 +128,29 @@ def last_row(path):
     return [float(v) for v in open(path).read().split("\n")[-2].split()[1:]]
 
 bad = []
-# DieFill's packing of the main section over 20 seeds (measured 2026-12-22,
-# docs/engines.md): mean 0.8119, standard deviation 0.0049.
-mean20, sd = 0.8119, 0.0049
+# Measured over 20 seeds (2026-12-22, docs/engines.md "Agreement"): the main
+# section's solid fraction in DieFill, mean 0.8119, and the seed-to-seed sd of
+# an engine's value less DieFill's from the same generated bed (paired), at
+# most 0.008; the main floor and well wall's load (LAMMPS's first block)
+# less DieFill's edges 0 and 1, sd 0.044 of the weight.
+mean20, sd_pair, sd_floor = 0.8119, 0.008, 0.044
 packing = {"diefill": [], "lammps": [], "liggghts": []}
+floor = {"diefill": [], "lammps": []}
+import h5py
 for seed in (1, 2, 3):
     d = f"{work}/diefill-{seed}"
     region = next(l.split(",") for l in open(f"{d}/regions.csv") if l.startswith("main,"))
     packing["diefill"].append(float(region[2]))
     # The measure used below for the engines, on DieFill's last frame, agrees with DieFill's own.
-    import h5py
     with h5py.File(sorted(glob.glob(f"{d}/frames/*.h5"))[-1]) as f:
         ours = solid_fraction([(p[0], p[1], r) for p, r in zip(f["particles/position"][:], f["particles/radius"][:])], main)
     if abs(ours - float(region[2])) > 1e-9:
         bad.append(f"seed {seed}: the independent measure gives {ours:.9f} on DieFill's frame, DieFill {region[2]}")
     rows = [l.strip().split(",") for l in open(f"{d}/wall_forces.csv")][1:]
-    die = [r for r in rows if r[2] == "die"][-1]
+    last = {r[2]: float(r[4]) for r in rows if r[0] == rows[-1][0]}
     w = weight(f"{work}/lammps-{seed}")
-    loads = {"diefill": -float(die[4]) / w}
+    loads = {"diefill": -last["die"] / w}
+    floor["diefill"].append(-(last["edge0"] + last["edge1"]) / w)
     for engine in ("lammps", "liggghts"):
         e = f"{work}/{engine}-{seed}"
         end = atoms(dumps(e)[-1])
@@ -117,24 +158,36 @@ for seed in (1, 2, 3):
             bad.append(f"{engine} seed {seed}: {len(end)} particles at the end, 200 generated")
         packing[engine].append(solid_fraction([(a["x"], a["y"], a["radius"]) for a in end], main))
         row = last_row(f"{e}/wall_forces.txt")
-        # LAMMPS: the walls' forces on the particles, x y z per wall fix; LIGGGHTS: the force on the mesh.
+        # LAMMPS: the walls' forces on the particles, x y z per wall fix (dfwall0 first:
+        # edges 0 and 1); LIGGGHTS: the force on the mesh.
         loads[engine] = sum(row[1::3]) / w if engine == "lammps" else -row[1] / w
+        if engine == "lammps":
+            floor["lammps"].append(row[1] / w)
     for code, load in loads.items():
         print(f"seed {seed} {code}: main solid fraction {packing[code][-1]:.4f}, walls carry {load:.6f} of the weight")
-        # At rest the walls carry the bed's weight; 2 % is the issue's bound (all codes hold it to 1e-4).
+        # At rest the walls carry the bed's weight whatever the contact law: this
+        # checks masses, gravity and that no wall lets powder through (2 %: the issue's).
         if abs(load - 1.0) > 0.02:
             bad.append(f"seed {seed} {code}: the walls carry {load:.4f} of the weight")
-for code, values in packing.items():
-    for v in values:
-        # Each run lies within 3 standard deviations of DieFill's 20-seed mean.
-        if abs(v - mean20) > 3 * sd:
-            bad.append(f"{code}: main solid fraction {v:.4f} is more than 3 sd from DieFill's {mean20}")
 for engine in ("lammps", "liggghts"):
-    # Means of 3 seeds: their difference has a standard deviation sd sqrt(2/3); 3 of them.
-    diff = sum(packing[engine]) / 3 - sum(packing["diefill"]) / 3
-    print(f"{engine}: mean main solid fraction differs from DieFill's by {diff:+.4f} (bound {3 * sd * math.sqrt(2 / 3):.4f})")
-    if abs(diff) > 3 * sd * math.sqrt(2 / 3):
-        bad.append(f"{engine}: 3-seed mean differs from DieFill's by {diff:+.4f}")
+    diffs = [a - b for a, b in zip(packing[engine], packing["diefill"])]
+    for seed, diff in zip((1, 2, 3), diffs):
+        # Each seed's engine bed within 3 paired sd of DieFill's.
+        if abs(diff) > 3 * sd_pair:
+            bad.append(f"{engine} seed {seed}: main solid fraction {diff:+.4f} from DieFill's (bound {3 * sd_pair})")
+    # Their mean over 3 seeds within 3 sd / sqrt(3): 0.014 (LAMMPS's particle friction
+    # raised from 0.1 to 0.5 moves it by -0.021: caught).
+    mean = sum(diffs) / 3
+    print(f"{engine}: main solid fraction {mean:+.4f} from DieFill's, mean of 3 seeds (bound {3 * sd_pair / math.sqrt(3):.4f})")
+    if abs(mean) > 3 * sd_pair / math.sqrt(3):
+        bad.append(f"{engine}: main solid fraction {mean:+.4f} from DieFill's over 3 seeds")
+# The wall split: the main floor and the well wall carry about 0.74 of the weight,
+# the rest the well and pocket floor and the side walls by friction.
+diff = sum(a - b for a, b in zip(floor["lammps"], floor["diefill"])) / 3
+print(f"lammps: the main floor and well wall carry {diff:+.4f} of the weight more than in DieFill, mean of 3 seeds "
+      f"(bound {3 * sd_floor / math.sqrt(3):.3f})")
+if abs(diff) > 3 * sd_floor / math.sqrt(3):
+    bad.append(f"lammps: the main floor and well wall carry {diff:+.4f} of the weight more than in DieFill")
 
 # The engines' beds in DieFill: at rest at once (the hold is 0.05 s; 0.1 s allows
 # the bed to take up DieFill's slightly different contact forces), all 200 in the die.
@@ -175,6 +228,26 @@ for engine, tol in (("lammps", 0.002), ("liggghts", 0.015)):
     print(f"{engine}: one disk rebounds at e = {e:.5f} (DieFill: {e_ours:.5f})")
     if abs(e - e_ours) > tol * e_ours:
         bad.append(f"{engine}: the impact rebounds at e = {e:.5f}, DieFill's at {e_ours:.5f}")
+# The pair: e = -(relative x velocity after) / (before), 2 before they meet.
+# LIGGGHTS's gamma is its two classes' middle radii's, within 1 % of DieFill's
+# damping ratio: 1.5 %; LAMMPS's is exact: 0.2 %.
+def pair_e(tracks):
+    before = tracks[0][0]["vx"] - tracks[0][1]["vx"]
+    after = tracks[-1][0]["vx"] - tracks[-1][1]["vx"]
+    return -after / before
+with h5py.File(f"{work}/pair-diefill/history.h5") as h:
+    v = h["velocity"][:]
+e_ours = pair_e([[{"vx": v[0, 0, 0]}, {"vx": v[0, 1, 0]}], [{"vx": v[-1, 0, 0]}, {"vx": v[-1, 1, 0]}]])
+print(f"diefill: two disks of 4.1 and 4.9 mm rebound at e = {e_ours:.5f} (study: 0.5)")
+if abs(e_ours - 0.5) > 0.005 * 0.5:
+    bad.append(f"diefill: the pair rebounds at e = {e_ours:.5f}, the study's is 0.5")
+for engine, tol in (("lammps", 0.002), ("liggghts", 0.015)):
+    tracks = [sorted(atoms(f), key=lambda a: a["id"]) for f in dumps(f"{work}/pair-{engine}")]
+    e = pair_e([tracks[0], tracks[-1]])
+    print(f"{engine}: the pair rebounds at e = {e:.5f} (DieFill: {e_ours:.5f})")
+    if abs(e - e_ours) > tol * e_ours:
+        bad.append(f"{engine}: the pair rebounds at e = {e:.5f}, DieFill's at {e_ours:.5f}")
+
 # Hertz: LIGGGHTS's coefficientRestitution is set for DieFill's zeta (its own
 # formula would rebound at 0.55 for 0.5 with a force that never pulls); the
 # contact lasts some 1000 steps: 0.1 %.
