@@ -72,18 +72,26 @@ std::string header(const EngineStudy& s) {
 Deck lammps_deck(const EngineStudy& s, const geometry::Outline& outline) {
   if (s.hertz) {
     throw std::runtime_error(
-        "powder.contact_model = \"hertz_mindlin\" is exported to liggghts only (its `gran model hertz tangential "
+        s.study_name +
+        ": powder.contact_model = \"hertz_mindlin\" is exported to liggghts only (its `gran model hertz tangential "
         "history` is DieFill's law); export with --to liggghts.");
   }
   Deck deck;
   const bool planar = s.dimension == 2;
   // Blocks as deep as two of the largest particles, or as the solid allows;
   // checked against DieFill's walls on centres half the smallest radius apart.
-  const auto blocks = solid_blocks(outline, 4.0 * s.radius_max);
+  std::vector<SolidBlock> blocks;
+  try {
+    blocks = solid_blocks(outline, 4.0 * s.radius_max);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(s.study_name + ": die.outline: " + e.what());
+  }
   const std::string mismatch = blocks_mismatch(outline, blocks, s.radius_max, 0.5 * s.radius_min);
   if (!mismatch.empty()) {
-    throw std::runtime_error("the die's walls cannot be represented exactly by LAMMPS region blocks (" + mismatch +
-                             "); export this die to liggghts (its walls a surface mesh).");
+    throw std::runtime_error(s.study_name +
+                             ": die.outline: the die's walls cannot be represented exactly by LAMMPS "
+                             "region blocks (" +
+                             mismatch + "); export this die to liggghts (its walls a surface mesh).");
   }
 
   DataFileLayout layout;

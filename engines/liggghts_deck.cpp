@@ -108,7 +108,8 @@ std::string die_surface(const EngineStudy& s, const geometry::Outline& outline) 
 Deck liggghts_deck(const EngineStudy& s, const geometry::Outline& outline) {
   if (s.dimension == 3 && s.periodic_z) {
     throw std::runtime_error(
-        "die.front_back = \"periodic\": LIGGGHTS 3.8's mesh walls fail in a periodic box (an assertion in "
+        s.study_name +
+        ": die.front_back = \"periodic\": LIGGGHTS 3.8's mesh walls fail in a periodic box (an assertion in "
         "region_neighbor_list); export this study to lammps, or set die.front_back = \"walls\".");
   }
   Deck deck;
