@@ -72,7 +72,7 @@ for name in ("compare/interfoam/metrics.json", "dem/summary.json"):
     a, b = json.loads((whole / name).read_text()), json.loads((stopped / name).read_text())
     for k in ("wall_seconds_total", "particle_steps_per_second"):  # timings, not results
         a.pop(k, None), b.pop(k, None)
-    for k in ("cfd_case", "dem_frame"):  # where the inputs were: under out/ci-small and --out
+    for k in ("cfd_case", "dem_frame", "dem_source_dir"):  # where the inputs were: under out/ci-small and --out
         a.get("inputs", {}).pop(k, None), b.get("inputs", {}).pop(k, None)
     if a != b:
         failures.append(f"{name} differs from the uninterrupted run's")
