@@ -80,7 +80,9 @@ void add_particles(const dem::Particles<dim>& p, EngineStudy& out) {
   }
 }
 
-void set_linear(const LinearSprings& springs, const Study& study, EngineStudy& out) {
+// The contact law in the engines' terms, one overload a law: a law without one
+// does not compile (a new law must say how it is exported, or refuse).
+void set_law(const LinearSprings& springs, const Study& study, EngineStudy& out) {
   const auto laws = dem::contact_laws_of(springs, study.powder);
   const double zeta = dem::damping_ratio_from_restitution(out.restitution);
   out.linear_particle = {laws.particle.normal.kn, laws.particle.shear.ks, laws.particle.shear.friction, zeta};
@@ -103,7 +105,7 @@ void set_linear(const LinearSprings& springs, const Study& study, EngineStudy& o
       study.dem.time_step.safety, most_contacts, most_contacts, f);
 }
 
-void set_hertz(const HertzMindlinMaterials& m, const Study& study, EngineStudy& out) {
+void set_law(const HertzMindlinMaterials& m, const Study& study, EngineStudy& out) {
   const dem::ElasticMaterial particle{m.youngs_modulus, m.poisson_ratio};
   const dem::ElasticMaterial wall{m.wall_youngs_modulus, m.wall_poisson_ratio};
   const auto pp = dem::hertz_mindlin_elasticity(particle, particle);
@@ -200,16 +202,7 @@ EngineStudy engine_study(const Study& study, Engine engine) {
   } else {
     add_particles(dem::generate_particles_3d(study), out);
   }
-  std::visit(
-      [&](const auto& law) {
-        using Law = std::decay_t<decltype(law)>;
-        if constexpr (std::is_same_v<Law, LinearSprings>) {
-          set_linear(law, study, out);
-        } else {
-          set_hertz(law, study, out);
-        }
-      },
-      study.powder.contact_law);
+  std::visit([&](const auto& law) { set_law(law, study, out); }, study.powder.contact_law);
   out.time_step = std::min(out.time_step, study.dem.time_step.fixed);
   out.end_time = study.dem.end.time;
   out.steps = static_cast<long>(std::ceil(out.end_time / out.time_step - 1e-9));
