@@ -1,3 +1,6 @@
+// The study in an engine's terms (engine_study.hpp): its particles, contact
+// constants, time step and box, what the engines refuse and what they do
+// otherwise than DieFill.
 #include "engines/engine_study.hpp"
 
 #include <fmt/format.h>
