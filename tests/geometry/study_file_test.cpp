@@ -3,6 +3,7 @@
 // message naming the file, the line or key, and what is allowed.
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -542,9 +543,17 @@ TEST(StudyFile, DampingModelsReadTheirOwnKeys) {
 
 // powder.fill.from: a folder holding the study file and its bed, so that the
 // path resolves relative to the study as it does in use.
+// A folder of its own for each test process: ctest runs the tests side by side.
 struct BedFolder {
-  std::filesystem::path dir = std::filesystem::temp_directory_path() / "diefill-fill-from-test";
+  std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("diefill-fill-from-test-" + std::to_string(::getpid()));
   BedFolder() { std::filesystem::create_directories(dir); }
+  ~BedFolder() {
+    std::error_code ignored;
+    std::filesystem::remove_all(dir, ignored);
+  }
+  BedFolder(const BedFolder&) = delete;
+  BedFolder& operator=(const BedFolder&) = delete;
   std::filesystem::path study() const { return dir / "bad.toml"; }
   // A 2D data file of atom_style sphere with one line per atom, "id diameter x y z".
   void write_bed(const std::vector<std::string>& atoms, const std::string& name = "bed.data") const {
