@@ -1,6 +1,7 @@
 // Particle generation: the same seed gives the same particles, none overlap or
 // leave the outline, radii stay in range, and a region too small is an error.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -125,7 +126,7 @@ double nearest_gap(const Particles<2>& p, std::size_t i) {
 }
 
 TEST(Generation, FillOnKeepsTheFilesParticlesAndPutsTheLatticeClearOfThem) {
-  const auto dir = std::filesystem::temp_directory_path() / "diefill-fill-on-test";
+  const auto dir = std::filesystem::temp_directory_path() / ("diefill-fill-on-test-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "bed.data") << kBed;
   const Study study = parse_study(kFillOnStudy, dir / "fill-on.toml");

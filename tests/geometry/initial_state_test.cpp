@@ -7,6 +7,7 @@
 #include "geometry/initial_state.hpp"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -20,7 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "diefill-initial-state-test";
+  // A folder per test process: ctest runs the tests side by side.
+  const fs::path dir = fs::temp_directory_path() / ("diefill-initial-state-test-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   return dir / name;
 }
